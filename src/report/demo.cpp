@@ -109,7 +109,7 @@ nlohmann::json run_demo(const DemoOptions& o) {
                          {"source", "widely reported belly-to-earth fall rate (~120 mph), shared/guide/references.md"}};
     // The fall rate depends on the mass; the drag area C_D S = 2 m g / (rho V^2) at the trim does not:
     // references.md gives about 0.44 m^2 (80 kg at 54-55 m/s, sea level).
-    const double rho0 = 1.225, g0 = 9.80665, published_drag_area_m2 = 0.44;
+    const double rho0 = 1.225, g0 = 9.80665, published_drag_area_m2 = kPublishedBellyToEarthDragArea_m2;
     const double drag_area_m2 = 2.0 * a.model.mass_kg * g0 / (rho0 * v * v);
     s["plausibility"]["mass_kg"] = a.model.mass_kg;
     s["plausibility"]["drag_area_m2"] = drag_area_m2;

@@ -307,13 +307,20 @@ TestReport write_test_report(const fs::path& database, const std::string& test, 
                  "Terminal velocity of the linearized trim (US Standard Atmosphere 1976)");
       const double v0 = out.terminal[0].airspeed_m_s;
       const double dev = 100.0 * (v0 - kPublishedBellyToEarthSpeed_m_s) / kPublishedBellyToEarthSpeed_m_s;
+      // The fall rate scales with sqrt(m); the drag area C_D S = 2 m g / (rho V^2) at the trim does not, and
+      // references.md gives about 0.44 m^2 for it (80 kg at 54-55 m/s, sea level).
+      const double drag_area_m2 = 2.0 * model.mass_kg * 9.80665 / (out.terminal[0].density_kg_m3 * v0 * v0);
+      const double area_dev = 100.0 * (drag_area_m2 - kPublishedBellyToEarthDragArea_m2) / kPublishedBellyToEarthDragArea_m2;
       std::string plaus = fmt::format(
-          "Plausibility: the published belly-to-earth fall rate at low altitude is about {:.1f} m/s (≈ 120 mph); this "
-          "model gives {:.1f} m/s at sea level ({:+.0f} %).",
-          kPublishedBellyToEarthSpeed_m_s, v0, dev);
-      if (std::abs(dev) > 15)
-        plaus += " The difference is larger than the spread of published values; see the notes below for the likely "
-                 "causes (grid resolution, Reynolds number, averaging window).";
+          "Plausibility: the published belly-to-earth fall rate at low altitude is about {:.1f} m/s (≈ 120 mph) for a "
+          "typical jumper of about 80 kg; this model ({:.1f} kg) gives {:.1f} m/s at sea level ({:+.0f} %). The "
+          "mass-independent drag area at the trim, C_D S = 2 m g / (ρ V²) = {:.3f} m², is {:+.0f} % from the published "
+          "≈ {:.2f} m².",
+          kPublishedBellyToEarthSpeed_m_s, model.mass_kg, v0, dev, drag_area_m2, area_dev, kPublishedBellyToEarthDragArea_m2);
+      if (std::abs(area_dev) > 5)
+        plaus += " The grid is the first suspect for the difference (see the grid-resolution note below): limbs a cell or "
+                 "two thick are under-resolved by the stair-step surface, and their drag with them; the Reynolds number "
+                 "of the test and the averaging window are the others.";
       page.paragraph(plaus);
       page.table(kModeHeader, mode_rows(a.longitudinal), "Longitudinal modes (states u, w, q, θ; body axes)");
       page.table(kModeHeader, mode_rows(a.lateral), "Lateral-directional modes (states v, p, r, φ)");

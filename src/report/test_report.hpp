@@ -64,6 +64,8 @@ struct TestReport {
 // Published belly-to-earth fall rate at low altitude (≈ 120 mph; references.md) used for the
 // plausibility remark of the report, m/s.
 inline constexpr double kPublishedBellyToEarthSpeed_m_s = 54.5;
+// Drag area C_D S = 2 m g / (rho V^2) of the same fall: about 0.44 m^2 (80 kg, sea level; references.md).
+inline constexpr double kPublishedBellyToEarthDragArea_m2 = 0.44;
 
 TestReport write_test_report(const std::filesystem::path& database, const std::string& test,
                              const ReportOptions& options);

@@ -80,6 +80,10 @@ TEST(TestReport, TrimTerminalVelocityModesAndPictures) {
     EXPECT_NE(html.find(part), std::string::npos) << part;
   EXPECT_EQ(html.find("src=\"http"), std::string::npos);
   EXPECT_EQ(html.find("<script src"), std::string::npos);
+  // Plausibility by hand: the resultant is q S, equal to m g at the trim, so the drag area
+  // 2 m g / (ρ V²) is S = 0.600 m², +36 % from the published 0.44 m²; the page names the grid as suspect.
+  EXPECT_NE(html.find("= 0.600 m², is +36 % from the published"), std::string::npos);
+  EXPECT_NE(html.find("limbs a cell or two thick"), std::string::npos);
   for (const char* f : {"aero.toml", "coefficients.svg", "root_locus.svg"})
     EXPECT_TRUE(std::filesystem::exists(w.dir / "out" / f)) << f;
   EXPECT_EQ(rep.aero_model, w.dir / "out" / "aero.toml");
