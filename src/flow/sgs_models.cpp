@@ -73,6 +73,9 @@ void VremanModel::compute(const Grid& g, const VelocityField& u, Field& nu_t) {
   if (!solid_.empty() && solid_.size() != cells)
     throw InputError(ErrorContext{.key = "solid mask", .value = std::to_string(solid_.size()),
                                   .expected = fmt::format("{} cells", cells)});
+  if (!gradients_ || !gradients_->fits(g)) gradients_.emplace(g);
+  gradients_->load(g, u, parallel_worth(static_cast<long long>(cells)));
+  const CellGradientKernel& grad = *gradients_;
   const double* wx = g.metrics[0].w();
   const double* wy = g.metrics[1].w();
   const double* wz = g.metrics[2].w();
@@ -89,7 +92,7 @@ void VremanModel::compute(const Grid& g, const VelocityField& u, Field& nu_t) {
     in.periodic = {g.axes[0].periodic, g.axes[1].periodic, g.axes[2].periodic};
     in.fluid = fluid_;
     in.sample = [&](std::size_t i, std::size_t j, std::size_t k) {
-      return cell_gradient(g, u, static_cast<int>(i), static_cast<int>(j), static_cast<int>(k));
+      return grad.gradient(u, static_cast<int>(i), static_cast<int>(j), static_cast<int>(k));
     };
     if (!(viscosity_ > 0))
       throw RuntimeError("dynamic Vreman model: the molecular viscosity was not set (VremanModel::set_viscosity)");
@@ -108,7 +111,7 @@ void VremanModel::compute(const Grid& g, const VelocityField& u, Field& nu_t) {
         const std::size_t cell = static_cast<std::size_t>(i) + static_cast<std::size_t>(nx) * (j + static_cast<std::size_t>(ny) * k);
         nu_t(i, j, k) = (!solid_.empty() && solid_[cell]) || c == 0.0
                             ? 0.0
-                            : c * vreman_operator(cell_gradient(g, u, i, j, k), {wx[i], wy[j], wz[k]});
+                            : c * vreman_operator(grad.gradient(u, i, j, k), {wx[i], wy[j], wz[k]});
       }
 }
 

@@ -11,9 +11,11 @@
 //   ∂u_j/∂x_i  = central difference along i of the cell-centred u_j = (u_j(c) + u_j(c − e_j)) / 2,
 //                one-sided at non-periodic domain edges, wrapped on periodic axes.
 // It reads only interior values and the low domain-face slot (index −1) of each component, so it
-// needs no corner ghosts. No work array is allocated for the fixed-coefficient model.
+// needs no corner ghosts. The models evaluate the same gradient through CellGradientKernel
+// (sgs_gradient_kernel.hpp), with a work array of the three cell-centred velocities (24 B per cell).
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +23,7 @@
 #include "flow/grid.hpp"
 #include "flow/hooks.hpp"
 #include "flow/sgs_dynamic_vreman.hpp"
+#include "flow/sgs_gradient_kernel.hpp"
 #include "flow/sgs_vreman.hpp"
 
 namespace fast::flow {
@@ -58,6 +61,7 @@ class VremanModel : public EddyViscosityModel {
   double viscosity_ = 0;
   DynamicVremanResult last_{};
   long long calls_ = 0;
+  std::optional<CellGradientKernel> gradients_;  // built for the grid of the first compute()
 };
 
 }  // namespace fast::flow
