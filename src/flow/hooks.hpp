@@ -11,6 +11,7 @@
 // Both receive the grid and plain fields only, never the solver, so they are testable alone.
 
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,9 @@ class EddyViscosityModel {
   // Fill nu_t (m^2/s) on the interior cells from the velocity (whose ghosts are valid, boundary
   // conditions applied). The solver fills nu_t's ghosts afterwards.
   virtual void compute(const Grid& grid, const VelocityField& velocity, Field& nu_t) = 0;
+  // The model's coefficient in the last compute() (Vreman: c; dynamic: the global C), for the
+  // history; NaN for a model without one.
+  virtual double coefficient() const { return std::numeric_limits<double>::quiet_NaN(); }
 };
 
 // Momentum removed by the forcing from the fluid during one time step, per body, in kinematic

@@ -40,7 +40,8 @@ namespace fs = std::filesystem;
 using clock_type = std::chrono::steady_clock;
 
 const std::vector<std::string> history_columns = {"step", "t", "dt", "cfl", "kinetic_energy", "max_divergence",
-                                                  "max_speed", "dt_convective", "dt_viscous", "wall_s"};
+                                                  "max_speed", "dt_convective", "dt_viscous", "wall_s",
+                                                  "sgs_coefficient"};
 const std::vector<std::string> probe_columns = {"step", "t", "x", "y", "z", "u", "v", "w", "p"};
 
 // Rows of a CSV table kept in memory and rewritten atomically (a restart keeps the rows up to the
@@ -269,7 +270,8 @@ RunResult run_flow_case(const RunOptions& opt) {
     }
     if ((st.step - start_step) % c.output.history_every == 0 || st.time >= t_end - eps)
       out.history.rows.push_back({static_cast<double>(st.step), st.time, dt, cfl, ke, solver.max_divergence(),
-                                  solver.max_speed(), lim_step.convective, lim_step.viscous, wall()});
+                                  solver.max_speed(), lim_step.convective, lim_step.viscous, wall(),
+                                  solver.eddy_viscosity_coefficient()});
     if (out.forces_surface && imm.surface_check->ready()) {
       std::vector<double> row{st.time};
       for (std::size_t b = 0; b < imm.bodies.size(); ++b) {

@@ -50,7 +50,7 @@ class VremanModel : public EddyViscosityModel {
   void set_solid_cells(std::vector<std::uint8_t> solid) { solid_ = std::move(solid); }
   void compute(const Grid& grid, const VelocityField& velocity, Field& nu_t) override;
   // The coefficient used by the last compute() and, when dynamic, the last procedure's result.
-  double coefficient() const { return coefficient_; }
+  double coefficient() const override { return coefficient_; }
   const DynamicVremanResult& last_dynamic() const { return last_; }
 
  private:

@@ -24,6 +24,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -95,6 +96,9 @@ class FlowSolver {
   const Field* effective_viscosity() const { return nu_model_ ? &nu_eff_ : nullptr; }
   // nu_t alone at cell centres (only with an eddy-viscosity model), m^2/s.
   const Field* eddy_viscosity() const { return nu_model_ ? &nu_t_ : nullptr; }
+  // The subgrid model's coefficient in the last stage: 0 without a model (DNS), NaN for a model
+  // that has none.
+  double eddy_viscosity_coefficient() const { return nu_model_ ? nu_model_->coefficient() : 0.0; }
 
   // Apply the boundary conditions to the current velocity, balance the outflow and project it onto
   // divergence-free fields (for initial conditions). The pressure is not changed.

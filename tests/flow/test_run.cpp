@@ -161,6 +161,28 @@ TEST(Run, WritesAllOutputs) {
   EXPECT_GE(std::distance(fs::directory_iterator(o / "fields"), fs::directory_iterator{}), 4);  // t = 0, 0.1, 0.2, 0.3
 }
 
+// history.csv's sgs_coefficient: 0 without a model, the set constant for Vreman, and for the dynamic
+// model the value of You & Moin's procedure, which is never negative (clipped) and not the fixed 0.07.
+TEST(Run, HistoryRecordsTheSubgridCoefficient) {
+  TempDir d("sgs_coefficient");
+  auto coefficients = [&](const std::string& out, std::vector<std::string> set) {
+    set.push_back("output.vtk=false");
+    run_flow_case(options(d, out, set));
+    const auto h = fast::read_csv(d.path / out / "history.csv");
+    std::vector<double> c;
+    for (const auto& row : h.rows) c.push_back(row[h.column("sgs_coefficient")]);
+    return c;
+  };
+  for (double c : coefficients("none", {})) EXPECT_EQ(c, 0.0);
+  for (double c : coefficients("vreman", {"les.model=\"vreman\"", "les.constant=0.05"})) EXPECT_EQ(c, 0.05);
+  const auto dynamic = coefficients("dynamic", {"les.model=\"dynamic-vreman\""});
+  ASSERT_FALSE(dynamic.empty());
+  for (double c : dynamic) {
+    EXPECT_GE(c, 0.0);
+    EXPECT_NE(c, 0.07);
+  }
+}
+
 // Run to the end in one go, and in two parts with --restart: the checkpoints are byte-identical.
 TEST(Run, RestartIsBitwiseIdentical) {
   TempDir d("restart");
