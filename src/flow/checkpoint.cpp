@@ -155,12 +155,19 @@ void read_checkpoint(const std::filesystem::path& file, FlowSolver& s, FieldStat
   st.time = time;
   st.dt = dt;
   if (stats && stats->enabled()) {
-    if (have_sums) {
+    // sums in the file but statistics.start_s now after the checkpoint's time (e.g. a restart that
+    // changes the subgrid model of a developed flow): the old averages are dropped
+    const bool restart_averages = have_sums && time < stats->spec().start;
+    if (have_sums && !restart_averages) {
       stats->sums() = std::move(sums);
     } else {
       // no sums in the file: average afresh from the restart time on
-      log::warn("checkpoint {} holds no statistics (version {} or written without [statistics]): averages start at t = {} s",
-                file.string(), r.version, time);
+      if (restart_averages)
+        log::info("checkpoint {} at t = {} s is before statistics.start_s = {} s: its averages are dropped", file.string(),
+                  time, stats->spec().start);
+      else
+        log::warn("checkpoint {} holds no statistics (version {} or written without [statistics]): averages start at t = {} s",
+                  file.string(), r.version, time);
       MomentSums& m = stats->sums();
       for (auto& v : m.sum) std::fill(v.begin(), v.end(), 0.0);
       m.weight = 0.0;

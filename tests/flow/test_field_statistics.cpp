@@ -208,6 +208,19 @@ TEST(FieldStatistics, CheckpointCarriesTheSumsAndOldCheckpointsStillRead) {
   EXPECT_EQ(second.sums().weight, full.sums().weight);
   for (int m = 0; m < moment_count; ++m) EXPECT_EQ(second.sums().sum[m], full.sums().sum[m]) << "moment " << m;
 
+  // a restart whose statistics.start_s (0.6 s) is after the checkpoint's time (0.4 s): the saved sums
+  // are dropped, and the averages begin at 0.6 s
+  FieldStatistics later(enabled_spec(0.6), g);
+  read_checkpoint(file, solver2, &later);
+  EXPECT_EQ(later.sums().samples, 0);
+  EXPECT_EQ(later.sums().weight, 0.0);
+  set_sample(g, F, 5, N);
+  later.sample(F.u, F.p, &F.nu_t, 0.5, 5);
+  EXPECT_EQ(later.sums().samples, 0);  // before the start
+  set_sample(g, F, 7, N);
+  later.sample(F.u, F.p, &F.nu_t, 0.7, 7);
+  EXPECT_NEAR(later.sums().weight, 0.1, 1e-15);  // from 0.6 s
+
   // a version-1 file (no statistics block): read, the averages start afresh at its time
   write_checkpoint(file, solver, nullptr);
   std::string bytes = fast::read_file(file);
