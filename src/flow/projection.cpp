@@ -54,6 +54,22 @@ void array_to_field(std::span<const double> in, Field& f) {
     }
 }
 
+void weighted_array_to_field(std::span<const double> in, double weight, bool accumulate, Field& f) {
+  const int nx = f.n()[0], ny = f.n()[1], nz = f.n()[2];
+  auto v = f.view();
+  const long long grid_cells = f.interior().size();
+#pragma omp parallel for collapse(2) schedule(static) if (parallel_worth(grid_cells))
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j) {
+      const double* src = in.data() + static_cast<std::ptrdiff_t>(nx) * (j + static_cast<std::ptrdiff_t>(ny) * k);
+      double* dst = v.p + v.offset(0, j, k);
+      if (accumulate)
+        for (int i = 0; i < nx; ++i) dst[i] += weight * src[i];
+      else
+        for (int i = 0; i < nx; ++i) dst[i] = weight * src[i];
+    }
+}
+
 void correct_velocity(const Grid& g, const BoundarySet& bc, const Field& phi, double scale, VelocityField& u) {
   const double* p = phi.view().p;
   const std::ptrdiff_t s[3] = {1, phi.stride_j(), phi.stride_k()};

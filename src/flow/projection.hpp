@@ -19,6 +19,8 @@ double max_divergence(const Grid& grid, const VelocityField& u);
 
 // Copy a flat cell array (layout of divergence_to_array) into the interior of a field.
 void array_to_field(std::span<const double> in, Field& f);
+// f = weight * in (accumulate = false) or f += weight * in (accumulate = true), interior only.
+void weighted_array_to_field(std::span<const double> in, double weight, bool accumulate, Field& f);
 
 // u_d -= scale * G_d(phi) on the faces each component advances (update_box), for d = x, y, z.
 // phi's ghosts must be valid (periodic images).

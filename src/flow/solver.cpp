@@ -131,10 +131,14 @@ void FlowSolver::stage(int k, double dt) {
   timings_.pressure_s += seconds_since(t0);
   t0 = clock_type::now();
   correct_velocity_flat(grid_, bc_, work, alpha * dt, u);
-  if (k == 2) {  // the pressure of the step: the last stage's phi
-    array_to_field(work, state_.p);
-    fill_scalar_ghosts(grid_, bc_, state_.p);
-  }
+  // the pressure of the step, p = Σ_k α_k φ_k (Σ α_k = 1): the pressure whose gradient the three
+  // projections applied over the step, α_k dt each. The stage pressures differ by O(1), independent
+  // of dt, next to immersed bodies (each projection also absorbs the previous stage's correction of
+  // the solid faces, in proportion α_{k-1}/α_k), so the last stage's φ alone misplaces the surface
+  // pressure: its drag on a sphere is 4.5 % below the forcing integral, the weighted one agrees
+  // (tests/flow/validation_force_methods.cpp). Away from bodies both are p to O(dt).
+  weighted_array_to_field(work, alpha, k > 0, state_.p);
+  if (k == 2) fill_scalar_ghosts(grid_, bc_, state_.p);
   apply_velocity_boundaries(grid_, bc_, u);
   timings_.other_s += seconds_since(t0);
 }
