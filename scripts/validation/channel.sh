@@ -1,32 +1,55 @@
 #!/usr/bin/env bash
 # Turbulent channel at Re_tau = 180: Vreman and dynamic Vreman LES at the benchmark resolution of
-# examples/validation/channel-retau180/case.toml (32 x 48 x 32), compared with Moser, Kim & Mansour
+# examples/validation/channel-retau180/case.toml (64 x 48 x 64), compared with Moser, Kim & Mansour
 # (1999); writes docs/validation/channel.md and its SVG plots (scripts/validation/channel_report.py).
 #
 #   scripts/validation/channel.sh [BUILD_DIR] [OUT_DIR]     (from the project root)
 #
-# Each run goes through the CPU-slot semaphore /work/notes/heavy when it exists (one thread each,
-# the two models at once). Extra fast-flow settings: CHANNEL_SET="--set time.end_s=150 ..."
-# A run that was interrupted continues from its checkpoint with CHANNEL_RESTART=1.
-# Cost: about 0.5-1 us of CPU per cell per step on the shared machine; 32 x 48 x 32 = 49k cells at
-# dt ~ 0.007 h/u_tau gives ~13000 steps for 90 h/u_tau: ~6-10 CPU minutes per model.
+# 1. Vreman from the initial condition (Reichardt profile + streaks + vortices) to t = 70 h/u_tau,
+#    averages over 30-70.
+# 2. Dynamic Vreman restarted from the developed Vreman field at t = 70 (a copy of its folder), to
+#    t = 105, averages over 80-105 (statistics.start_s after the checkpoint drops the Vreman averages).
+#    From the initial condition the dynamic model does not trip at this resolution: its global
+#    coefficient rises to 0.2-0.4 on the transitional field (history.csv, sgs_coefficient) and the
+#    flow relaminarizes; see docs/validation/channel.md.
+# One thread per run (through the CPU-slot semaphore /work/notes/heavy when it exists). Extra
+# fast-flow settings for both runs: CHANNEL_SET="--set grid.x.cells=32 ...". An interrupted run
+# continues from its checkpoint with CHANNEL_RESTART=1.
+# Cost (1 thread, 2026-12-13, after the gradient kernel of sgs_gradient_kernel.hpp): about 200-400
+# ns of CPU per cell per step; 196,608 cells at dt ~ 0.0028 h/u_tau: ~25,000 steps for Vreman
+# (~30 CPU min) and ~12,500 for the dynamic continuation.
 set -euo pipefail
 build=${1:-build}
 out=${2:-/tmp/fast-channel-validation}
+case_file=examples/validation/channel-retau180/case.toml
 mkdir -p "$out"
 heavy=()
 [[ -x /work/notes/heavy ]] && heavy=(/work/notes/heavy)
+# shellcheck disable=SC2206
+extra=(${CHANNEL_SET:-})
+
 restart=()
-[[ "${CHANNEL_RESTART:-0}" == 1 ]] && restart=(--restart)
-pids=()
-for model in vreman dynamic-vreman; do
-  "${heavy[@]}" OMP_NUM_THREADS=1 /usr/bin/time -v "$build/bin/fast-flow" examples/validation/channel-retau180/case.toml \
-    --set "les.model=\"$model\"" ${CHANNEL_SET:-} "${restart[@]}" -o "$out/$model" --no-progress -q \
-    > "$out/$model.log" 2>&1 &
-  pids+=($!)
-done
-status=0
-for p in "${pids[@]}"; do wait "$p" || status=1; done
+[[ "${CHANNEL_RESTART:-0}" == 1 && -f "$out/vreman/checkpoint.bin" ]] && restart=(--restart)
+if ! grep -qs '"status": "completed"' "$out/vreman/summary.json"; then
+  "${heavy[@]}" OMP_NUM_THREADS=1 /usr/bin/time -v "$build/bin/fast-flow" "$case_file" --set 'les.model="vreman"' \
+    --set time.end_s=70 --set statistics.start_s=30 "${extra[@]}" "${restart[@]}" -o "$out/vreman" --no-progress -q \
+    > "$out/vreman.log" 2>&1
+fi
+
+restart=()
+if [[ "${CHANNEL_RESTART:-0}" == 1 && -f "$out/dynamic-vreman/checkpoint.bin" ]]; then
+  restart=(--restart)
+elif ! grep -qs '"status": "completed"' "$out/dynamic-vreman/summary.json"; then
+  rm -rf "$out/dynamic-vreman"
+  cp -r "$out/vreman" "$out/dynamic-vreman"
+  rm -f "$out/dynamic-vreman/summary.json"
+  restart=(--restart)
+fi
+if ! grep -qs '"status": "completed"' "$out/dynamic-vreman/summary.json"; then
+  "${heavy[@]}" OMP_NUM_THREADS=1 /usr/bin/time -v "$build/bin/fast-flow" "$case_file" --set 'les.model="dynamic-vreman"' \
+    --set time.end_s=105 --set statistics.start_s=80 "${extra[@]}" "${restart[@]}" -o "$out/dynamic-vreman" --no-progress -q \
+    > "$out/dynamic-vreman.log" 2>&1
+fi
+
 python3 scripts/validation/channel_report.py docs/validation/channel.md \
   "Vreman=$out/vreman" "dynamic Vreman=$out/dynamic-vreman"
-exit $status

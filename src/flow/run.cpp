@@ -248,6 +248,10 @@ RunResult run_flow_case(const RunOptions& opt) {
     }
     const StepLimits lim_step = lim;
     double dt = c.solver.dt ? *c.solver.dt : std::min(lim_step.dt(), c.solver.dt_max);
+    // an impulsive start past bodies: the first projection turns the initial field into a flow around
+    // them, about twice as fast next to them as the Δt of the initial field assumed (Courant 1.52 at
+    // a target of 0.75 on the sphere and cylinder cases); the first step is taken at half that Δt
+    if (!c.solver.dt && !opt.restart && st.step == start_step && !imm.bodies.empty()) dt *= 0.5;
     if (st.time + dt > t_end - eps) dt = t_end - st.time;
     // adaptive steps: the last two share the remainder rather than leave a sliver for the last one
     // (a step far shorter than the one before puts a spike into the forcing force, forces.csv)

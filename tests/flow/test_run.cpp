@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -159,6 +160,24 @@ TEST(Run, WritesAllOutputs) {
   EXPECT_GT(j["peak_rss_bytes"].get<std::int64_t>(), 0);
   EXPECT_TRUE(fs::exists(o / "fields"));
   EXPECT_GE(std::distance(fs::directory_iterator(o / "fields"), fs::directory_iterator{}), 4);  // t = 0, 0.1, 0.2, 0.3
+}
+
+// An impulsive start past a body: the first projection makes the flow around the cube faster than
+// the initial field the first Δt was chosen for; the first step is taken at half of it, so its
+// Courant number (after the step) stays below the target time.cfl (without the halving it is the
+// speed-up, about 1.5 times the target); from the second step on the steps run at the target.
+TEST(Run, FirstStepPastABodyDoesNotOvershootTheCourantTarget) {
+  TempDir d("first_step");
+  RunOptions o = body_options(d, "out", {"time.cfl=0.8", "time.max_steps=6"});
+  o.overrides.erase(std::find(o.overrides.begin(), o.overrides.end(), std::string("time.dt_s=0.01")));
+  run_flow_case(o);
+  const auto h = fast::read_csv(d.path / "out" / "history.csv");
+  ASSERT_GE(h.rows.size(), 3u);
+  const double first = h.rows[0][h.column("cfl")];
+  std::printf("Courant number of the first steps: %.3f %.3f %.3f\n", first, h.rows[1][h.column("cfl")], h.rows[2][h.column("cfl")]);
+  EXPECT_LT(first, 0.8);
+  EXPECT_GT(first, 0.2);
+  for (std::size_t r = 2; r < h.rows.size(); ++r) EXPECT_NEAR(h.rows[r][h.column("cfl")], 0.8, 0.1) << "step " << r + 1;
 }
 
 // history.csv's sgs_coefficient: 0 without a model, the set constant for Vreman, and for the dynamic
