@@ -4,8 +4,11 @@
 //     1988: 1.085); recirculation length behind the rear point L_r / D = 0.88 (Johnson & Patel 1999)
 //   circular cylinder Re 100 (periodic shedding, quasi-2-D): C_d = 1.33-1.35, St = 0.164-0.166
 //     (2-D DNS, e.g. Park, Kwon & Choi 1998; Williamson 1996: St 0.164) — references.md
-// The finer runs, the sphere at Re 300 and the cylinder LES at Re 3900 are in
-// scripts/validation/bodies.sh (results in docs/validation/bodies.md).
+//   sphere Re 300 (planar-symmetric wake, shedding later): mean C_d = 0.656, C_l = 0.069 (Johnson &
+//     Patel 1999)
+//   cylinder Re 3900, Vreman LES: C_d = 1.04 (LES, Kravchenko & Moin 2000), 0.99 +- 0.05 (exp.);
+//     St = 0.208-0.215 (Parnaudeau et al. 2008)
+// The finer runs are in scripts/validation/bodies.sh (results in docs/validation/bodies.md).
 //
 // Tolerances are those of the coarse grids used here (stair-step bodies, 12.5-16 cells per
 // diameter), not the targets of the issue (sphere drag within 5 % at <= 40 cells/D, cylinder St
@@ -15,7 +18,9 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <nlohmann/json.hpp>
 
+#include "core/atomic_file.hpp"
 #include "core/csv.hpp"
 #include "core/statistics.hpp"
 #include "core/validation_record.hpp"
@@ -161,5 +166,58 @@ TEST(BodiesValidation, CylinderRe100DragAndStrouhal) {
   // (C_l rms ~ 0.23 in 2-D DNS at Re 100) and a mean near zero
   EXPECT_GT(cl_rms, 0.1);
   EXPECT_LT(std::abs(sy.mean) / q_area, 0.05);
+  fs::remove_all(out);
+}
+
+// Sphere at Re 300, 10 cells per diameter, the smaller domain of the Re 100 test (blockage 1.2 %), to
+// t = 40 D/U, drag averaged over t = 25..40: the wake is not yet shedding there, but the drag of the
+// symmetry-broken wake is already that of the periodic one to a few per cent (measured on this grid:
+// C_d = 0.675, +2.9 %; 20 cells/D in docs/validation/bodies.md). Checked: C_d within 8 % of 0.656, and
+// the axisymmetric wake, unstable above Re ~ 210, has broken its symmetry: a lateral force
+// |C_l| > 0.01 (0.034 measured at t = 25..40, growing toward Johnson & Patel's 0.069).
+TEST(BodiesValidation, SphereRe300DragAndSymmetryBreaking) {
+  const fs::path out = fs::temp_directory_path() / "fast_validation_sphere_re300";
+  const std::string h = "0.1";
+  run_example("sphere-re300", out,
+              {"grid.x.spacing_m=" + h, "grid.y.spacing_m=" + h, "grid.z.spacing_m=" + h, "grid.x.min_m=-4.0",
+               "grid.x.max_m=10.0", "grid.y.min_m=-4.0", "grid.y.max_m=4.0", "grid.z.min_m=-4.0", "grid.z.max_m=4.0",
+               "time.end_s=40.0"});
+  const double q_area = 0.5 * 1.0 * 1.0 * std::numbers::pi / 4;
+  const double t0 = 25.0;
+  const auto [t, fx] = force_history(out, "sphere_Fx");
+  const auto [ty, fy] = force_history(out, "sphere_Fy");
+  const auto [tz, fz] = force_history(out, "sphere_Fz");
+  const double cd = fast::stats::series_statistics(t, fx, t0).mean / q_area;
+  const double cl = std::hypot(fast::stats::series_statistics(ty, fy, t0).mean, fast::stats::series_statistics(tz, fz, t0).mean) / q_area;
+  const std::string grid = "10 cells/D, domain 14 x 8 x 8 D, t = 25..40 D/U";
+  record("sphere-re300", "C_d", cd, 0.656, 0.08 * 0.656, "Johnson & Patel, JFM 378 (1999)", grid);
+  ::testing::Test::RecordProperty("C_d", std::to_string(cd));
+  ::testing::Test::RecordProperty("C_l", std::to_string(cl));
+  EXPECT_NEAR(cd, 0.656, 0.08 * 0.656);
+  EXPECT_GT(cl, 0.01);
+  EXPECT_LT(cl, 0.1);
+  fs::remove_all(out);
+}
+
+// Cylinder at Re 3900, the Vreman LES on a very coarse grid: 8 cells per diameter, 8 spanwise cells
+// over pi D, to t = 50 D/U with the automatic averaging window (MSER-5, from t ~ 23). Measured: C_d =
+// 1.017, St = 0.219. Checked: C_d within 10 % of 1.015 (the middle of 0.99-1.04) and St within 10 % of
+// 0.21 — a wake that sheds at the turbulent wake's frequency with its drag; the finer run of
+// scripts/validation/bodies.sh gives the grid-converged numbers.
+TEST(BodiesValidation, CylinderRe3900LesDragAndStrouhal) {
+  const fs::path out = fs::temp_directory_path() / "fast_validation_cylinder_re3900";
+  run_example("cylinder-re3900", out, {"grid.x.spacing_m=0.125", "grid.y.spacing_m=0.125", "grid.z.cells=8", "time.end_s=50.0"});
+  const auto j = nlohmann::json::parse(fast::read_file(out / "summary.json"));
+  const auto& f = j.at("forces").at("bodies").at("cylinder");
+  const double q_area = 0.5 * 1.0 * 1.0 * std::numbers::pi;  // rho U^2 / 2 times D times the span (pi D), N
+  const double cd = f.at("Fx").at("mean").get<double>() / q_area;
+  const double st = f.at("Fy").at("dominant_frequency_hz").get<double>();  // f D / U with D = U = 1
+  const std::string grid = "8 cells/D, 8 spanwise cells over pi D, Vreman, t <= 50 D/U";
+  record("cylinder-re3900", "C_d", cd, 1.015, 0.1 * 1.015, "Kravchenko & Moin 2000 (LES 1.04); Norberg (exp. 0.99)", grid);
+  record("cylinder-re3900", "St", st, 0.21, 0.1 * 0.21, "Parnaudeau et al. 2008 (0.208-0.215)", grid);
+  ::testing::Test::RecordProperty("C_d", std::to_string(cd));
+  ::testing::Test::RecordProperty("St", std::to_string(st));
+  EXPECT_NEAR(cd, 1.015, 0.1 * 1.015);
+  EXPECT_NEAR(st, 0.21, 0.1 * 0.21);
   fs::remove_all(out);
 }
