@@ -3,11 +3,14 @@
 //   tgv128       128^3 uniform periodic box, 3-D Taylor–Green vortex at Re = 1600
 //   stretched    256 x 128 x 128 clustered in all three directions (growth <= 1.05), inflow /
 //                convective outflow in x, free slip in y and z, a noisy free stream
-// with 1 and 2 threads, split into momentum (convection + diffusion), pressure solve and the rest;
+//   vreman       the tgv128 box with the Vreman subgrid model (c = 0.07), the cost of LES
+//   dynamic      the same with the dynamic Vreman model (the global coefficient every step)
+// with 1 and 2 threads, split into momentum (convection + diffusion), the subgrid model's ν_t,
+// pressure solve and the rest;
 // in the same run, one FFTW forward + inverse 3-D real transform of the same size and a STREAM
 // triad, so that the numbers read as ratios that hold on any machine.
 //
-//   bench_step [--steps N] [--case tgv128|stretched|all] [--threads 1,2] [--small]
+//   bench_step [--steps N] [--case tgv128|stretched|vreman|dynamic|all] [--threads 1,2] [--small]
 // (--small: 64^3 and 128 x 64 x 64, for a quick check). Prints a Markdown table.
 #include <fftw3.h>
 #include <omp.h>
@@ -22,6 +25,7 @@
 
 #include "flow/case.hpp"
 #include "flow/run.hpp"
+#include "flow/sgs_models.hpp"
 #include "flow/solver.hpp"
 
 using namespace fast::flow;
@@ -112,7 +116,7 @@ double fftw_pair(int nx, int ny, int nz, int threads) {
 }
 
 struct Result {
-  double ns_total, ns_momentum, ns_pressure, ns_other;
+  double ns_total, ns_momentum, ns_subgrid, ns_pressure, ns_other;
   double bytes_per_cell_solver, bytes_per_cell_rss;
   std::string method;
 };
@@ -125,7 +129,7 @@ Result run(const std::string& which, bool small, int threads, int steps) {
   SolverSettings st;
   InitialCondition ic;
   st.cfl = 0.5;
-  if (which == "tgv128") {
+  if (which == "tgv128" || which == "vreman" || which == "dynamic") {
     const int n = small ? 64 : 128;
     g = Grid({uniform(n, L), uniform(n, L), uniform(n, L)});
     st.nu = 1.0 / 1600.0;
@@ -142,6 +146,11 @@ Result run(const std::string& which, bool small, int threads, int steps) {
   }
   const double rss0 = current_rss_bytes();
   FlowSolver s(g, bc, st);
+  if (which == "vreman" || which == "dynamic") {
+    auto model = std::make_unique<VremanModel>(VremanSettings{.dynamic = which == "dynamic", .update_every = 3});
+    model->set_viscosity(st.nu);
+    s.set_eddy_viscosity(std::move(model));
+  }
   apply_initial_condition(ic, s);
   s.step(s.next_dt());  // warm-up (first touch, caches)
   const StepTimings before = s.timings();
@@ -153,8 +162,9 @@ Result run(const std::string& which, bool small, int threads, int steps) {
   Result r;
   r.ns_total = 1e9 * wall / cs;
   r.ns_momentum = 1e9 * (after.momentum_s - before.momentum_s) / cs;
+  r.ns_subgrid = 1e9 * (after.subgrid_s - before.subgrid_s) / cs;
   r.ns_pressure = 1e9 * (after.pressure_s - before.pressure_s) / cs;
-  r.ns_other = r.ns_total - r.ns_momentum - r.ns_pressure;
+  r.ns_other = r.ns_total - r.ns_momentum - r.ns_subgrid - r.ns_pressure;
   r.bytes_per_cell_solver = static_cast<double>(s.bytes_allocated()) / g.cells();
   r.bytes_per_cell_rss = (current_rss_bytes() - rss0) / g.cells();
   r.method = s.pressure_method();
@@ -181,25 +191,25 @@ int main(int argc, char** argv) {
         p = q == std::string::npos ? t.size() : q + 1;
       }
     } else {
-      std::printf("usage: bench_step [--steps N] [--case tgv128|stretched|all] [--threads 1,2] [--small]\n");
+      std::printf("usage: bench_step [--steps N] [--case tgv128|stretched|vreman|dynamic|all] [--threads 1,2] [--small]\n");
       return 2;
     }
   }
   fftw_init_threads();
-  std::printf("| case | threads | ns/cell/step | momentum | pressure | other | bytes/cell (fields) | bytes/cell (RSS growth) "
+  std::printf("| case | threads | ns/cell/step | momentum | subgrid | pressure | other | bytes/cell (fields) | bytes/cell (RSS growth) "
               "| FFTW r2c+c2r pair (ms) | pressure solve / FFTW pair | STREAM triad (GB/s) |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
-  for (const std::string c : {"tgv128", "stretched"}) {
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const std::string c : {"tgv128", "stretched", "vreman", "dynamic"}) {
     if (which != "all" && which != c) continue;
     for (int t : threads) {
       Result r = run(c, small, t, steps);
       const int n = small ? 64 : 128;
-      const int nx = c == "tgv128" ? n : 2 * n;
+      const int nx = c == "stretched" ? 2 * n : n;
       const double fft = fftw_pair(nx, n, n, t);
       const double solve_s = r.ns_pressure * 1e-9 * nx * n * n / 3.0;  // three solves per step
       const double triad = stream_triad(t);
-      std::printf("| %s%s | %d | %.1f | %.1f | %.1f | %.1f | %.0f | %.0f | %.1f | %.2f | %.1f |\n", c.c_str(),
-                  small ? " (small)" : "", t, r.ns_total, r.ns_momentum, r.ns_pressure, r.ns_other,
+      std::printf("| %s%s | %d | %.1f | %.1f | %.1f | %.1f | %.1f | %.0f | %.0f | %.1f | %.2f | %.1f |\n", c.c_str(),
+                  small ? " (small)" : "", t, r.ns_total, r.ns_momentum, r.ns_subgrid, r.ns_pressure, r.ns_other,
                   r.bytes_per_cell_solver, r.bytes_per_cell_rss, 1e3 * fft, solve_s / fft, triad);
       std::fflush(stdout);
       if (t == threads.back()) std::printf("<!-- %s pressure: %s -->\n", c.c_str(), r.method.c_str());

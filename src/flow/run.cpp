@@ -341,7 +341,7 @@ RunResult run_flow_case(const RunOptions& opt) {
   j["solver_bytes_per_cell"] = static_cast<double>(solver.bytes_allocated()) / cells;
   j["threads"] = omp_get_max_threads();
   j["pressure_method"] = solver.pressure_method();
-  j["time_split_s"] = {{"momentum", tm.momentum_s}, {"pressure", tm.pressure_s}, {"other", tm.other_s}};
+  j["time_split_s"] = {{"momentum", tm.momentum_s}, {"subgrid", tm.subgrid_s}, {"pressure", tm.pressure_s}, {"other", tm.other_s}};
   j["kinetic_energy"] = solver.kinetic_energy();
   j["max_divergence"] = solver.max_divergence();
   j["grid"] = grid_json(c.grid);

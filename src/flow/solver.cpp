@@ -97,7 +97,11 @@ void FlowSolver::stage(int k, double dt) {
   // 1-3. eddy viscosity, then the explicit right-hand side R_k of u_{k-1} fused with the update
   //      u* = u_{k-1} + dt (gamma_k R_k + zeta_k R_{k-1}) + alpha_k dt f into u_next_; outflow
   //      faces advanced from the old values; then u* becomes the state
-  if (nu_model_) fill_viscosity();
+  if (nu_model_) {
+    fill_viscosity();
+    timings_.subgrid_s += seconds_since(t0);
+    t0 = clock_type::now();
+  }
   const Field* nuf = nu_model_ ? &nu_eff_ : nullptr;
   const double alpha = rk_gamma[k] + rk_zeta[k];
   advance_outflow(grid_, bc_, u, u_next_, alpha * dt);

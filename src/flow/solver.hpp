@@ -57,7 +57,8 @@ struct FlowState {
 
 // Wall-clock seconds spent per part of the step (accumulated over all steps).
 struct StepTimings {
-  double momentum_s = 0;   // convection + diffusion right-hand sides (and nu_t)
+  double momentum_s = 0;   // convection + diffusion right-hand sides
+  double subgrid_s = 0;    // eddy viscosity ν_t of the subgrid model (with its ghosts)
   double pressure_s = 0;   // Poisson solve
   double other_s = 0;      // updates, boundaries, divergence, correction, forcing
   std::int64_t steps = 0;
