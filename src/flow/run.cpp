@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -54,7 +55,11 @@ struct Table {
     if (!fs::exists(path)) return;
     CsvTable t = read_csv(path);
     for (auto& r : t.rows)
-      if (!r.empty() && r[0] <= static_cast<double>(up_to_step)) rows.push_back(r);
+      if (!r.empty() && r[0] <= static_cast<double>(up_to_step)) {
+        // a file written by an older version with fewer columns: the new ones are NaN there
+        if (r.size() < columns.size()) r.resize(columns.size(), std::numeric_limits<double>::quiet_NaN());
+        rows.push_back(r);
+      }
   }
   // Keep the rows whose column 0 (a time, s) is not after t (forces.csv).
   void resume_time(double t) {
