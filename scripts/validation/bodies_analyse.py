@@ -143,9 +143,12 @@ def recirculation_length(path, t0):
             s[i % n] += ui
             c[i % n] += 1
     u = [a / b if b else float("nan") for a, b in zip(s, c)]
-    if not u[0] < 0:
+    # the first probe points can lie in the stair-step cells of the body (u ~ 0, either sign): the
+    # reverse flow must begin within a quarter diameter of the rear point / base
+    start = next((k for k in range(n) if x[k] - x[0] <= 0.25 and u[k] < -1e-3), None)
+    if start is None:
         return float("nan"), x, u
-    for k in range(n - 1):
+    for k in range(start, n - 1):
         if u[k] < 0 <= u[k + 1]:
             return x[k] - u[k] * (x[k + 1] - x[k]) / (u[k + 1] - u[k]) - x[0], x, u
     return float("nan"), x, u
@@ -292,11 +295,10 @@ otherwise (oscillatory, as stair-step bodies often give, or two grids) with p = 
 
 
 DOC_TAIL = """
-## Coarse test (`tests/flow/validation_bodies.cpp`)
+## Coarse tests (`tests/flow/validation_bodies.cpp`)
 
-Measured on 2026-12-13 on the shared machine: with 1 thread 35.8 s wall, 20.9 s CPU for the whole
-executable (sphere 25.4 s, cylinder 10.3 s); an earlier run with 2 threads under heavy load (load
-average 7–13 on 2 cores) took 89.7 s CPU, 4 min 38 s wall. Expected with 2 idle threads: ≈ 20–25 s.
+All four cases run in the test suite at coarse resolution (label `validation`), as fast-flow runs
+them with `--set` overrides. Measured 2026-12-13 (2 threads, other runs on the machine):
 
 | test | grid | value | reference | error | tolerance |
 |---|---|---|---|---|---|
@@ -304,15 +306,32 @@ average 7–13 on 2 cores) took 89.7 s CPU, 4 min 38 s wall. Expected with 2 idl
 | sphere Re 100, L_r / D | same | 0.74 | 0.88 | −0.14 D | 0.2 D |
 | cylinder Re 100, C_d | 12.5 cells/D, 1 spanwise cell (3192 steps to t = 110) | 1.364 | 1.34 | +1.8 % | 5 % |
 | cylinder Re 100, St | same, lift over t = 70…110 | 0.169 | 0.165 | +2.6 % | 5 % |
+| sphere Re 300, C_d | 10 cells/D, domain x −4…10, y, z ±4 D (200k cells, 1068 steps to t = 40), t = 25…40 | 0.675 | 0.656 | +2.9 % | 8 % |
+| sphere Re 300, \\|C_l\\| | same (symmetry broken: > 0.01, growing toward 0.069) | 0.034 | 0.069 | — | (0.01, 0.1) |
+| cylinder Re 3900 LES, C_d | 8 cells/D, 8 spanwise cells over π D (64.5k cells, 1333 steps to t = 50), MSER-5 window from t ≈ 23 | 1.017 | 0.99–1.04 | +0.2 % of 1.015 | 10 % |
+| cylinder Re 3900 LES, St | same | 0.219 | 0.208–0.215 | +4.2 % of 0.21 | 10 % |
+
+The Re 3900 coarse test checks that the LES sheds at the turbulent wake's frequency with its drag;
+that 8 cells/D lands closer to the references than 16 cells/D (below) is not convergence — the
+separation on a stair-step cylinder changes with the grid — so its tolerance is wide.
 
 ## Observations
 
-* Sphere, Re 300, 12.5 cells/D: the wake broke its axial symmetry (a lateral force,
-  |C_l| ≈ 0.05, still drifting slowly at the end) but did **not** start shedding by t = 150 D/U: it
-  stayed in the steady planar-symmetric state the sphere has for 210 < Re < 270 (Johnson & Patel
-  1999). Either the coarse grid moves the onset of shedding above Re 300 or the oscillatory
-  instability, weak this close to its threshold, had not grown from the seeded noise in that time.
-  So no Strouhal number, and C_d = 0.619 (−5.7 %). A finer grid is needed — not run before the deadline (cost below).
+* Sphere, Re 300: at 20 cells/D **C_d = 0.647, −1.3 % from Johnson & Patel's 0.656 (target met)**;
+  the wake broke its axial symmetry (t ≈ 10–40 D/U) into the planar-symmetric state with a steady
+  lateral force |C_l| = 0.062 (J&P 0.069, −10 %) and a weak periodic oscillation at St = 0.129
+  (J&P 0.137, −6 %) whose amplitude (C_l std 0.0007) is far below the published shedding: the grid
+  puts the flow just at the onset of shedding (Re ≈ 270–280 for the real sphere). At 12.5 cells/D
+  the wake did not oscillate at all (C_d 0.619, −5.7 %). 20 cells/D: 1.22 M cells, 7015 steps to
+  t = 150, 1124 s of CPU on one thread.
+* Cylinder, Re 3900, Vreman LES at the case's 16 cells/D × 32 spanwise cells: **C_d = 1.162 (+14 %
+  against 0.99–1.04), St = 0.177 (−16 % against 0.208–0.215), L_r = 1.59 D (1.35–1.56)** — not a
+  grid-converged LES: the references resolve the boundary layer with ~1e-3 D at the wall (body-fitted)
+  or ~D/50 Cartesian; here the stair-step surface is D/16 and the laminar boundary layer (thickness
+  ~ D/√Re ≈ D/60) is not resolved, so the separation point and the shear layers are wrong. 502 k
+  cells, 4154 steps to t = 80, 469 s of CPU on one thread (with the gradient kernel of
+  sgs_gradient_kernel.hpp). A 32 cells/D run (≈ 2 M cells, ≈ 8300 steps, about 1 CPU hour) is the
+  next step; not run in this session.
 * Cylinder, Re 100, domain size: in the first domain (x −10…25 D, y ±25 D: 2 % blockage with
   free-slip sides) the Strouhal number was the same on all three grids, 0.1695–0.1702 at 16–32
   cells/D, 2.5–3.2 % above the 2-D DNS range 0.164–0.166 — not a resolution error. At 16 cells/D
@@ -323,15 +342,11 @@ average 7–13 on 2 cores) took 89.7 s CPU, 4 min 38 s wall. Expected with 2 idl
   recirculation length is 7 % short at 20 cells/D (0.82 D vs 0.88 D) and grows with resolution:
   the stair-step rear surface sits up to half a cell from the true sphere, while L_r is measured
   from the analytic rear point.
+* L_r is read from the wake-centreline probe: the first probe points can fall in the stair-step
+  cells of the body (u ≈ 0), so the reverse flow is looked for within a quarter diameter of the rear
+  point or base.
 * Measured cost without a subgrid model: 115–130 ns/cell/step on one thread (CPU time of the
-  sphere runs, machine shared). Not run before the deadline (the two cores were shared by five
-  engineers, runs waited up to 50 min for a slot): sphere Re 100 at 32 and 40 cells/D (2.2 M and
-  ≈ 3.5 M cells, ≈ 1650 and 2050 steps to t = 25: ≈ 7 and 14 CPU min); sphere Re 300 at 20
-  cells/D (1.22 M cells, ≈ 6200 steps to t = 150: ≈ 15 CPU min; finer grids are needed for
-  shedding, see above); the cylinder Re 3900 LES at every resolution: at the case's 16 cells/D
-  with 32 spanwise cells (502 k cells, ≈ 5000 steps to t = 80) about 15–40 CPU min (the Vreman
-  model's cost was only measured on a loaded machine, 1800 ns/cell/step over 30 steps) — its
-  references (C_d 0.99–1.04, St 0.21, L_r 1.35–1.56 D) are therefore not checked yet.
+  sphere runs, machine shared).
 * Stair-step bodies converge irregularly (the solid cell set jumps as the grid refines), so the
   Richardson estimates from fewer than three grids, or oscillatory ones, use p = 1 and are
   indicative only.

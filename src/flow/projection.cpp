@@ -41,18 +41,7 @@ double max_divergence(const Grid& g, const VelocityField& u) {
   return m;
 }
 
-void array_to_field(std::span<const double> in, Field& f) {
-  const int nx = f.n()[0], ny = f.n()[1], nz = f.n()[2];
-  auto v = f.view();
-  const long long grid_cells = f.interior().size();
-#pragma omp parallel for collapse(2) schedule(static) if (parallel_worth(grid_cells))
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j) {
-      const double* src = in.data() + static_cast<std::ptrdiff_t>(nx) * (j + static_cast<std::ptrdiff_t>(ny) * k);
-      double* dst = v.p + v.offset(0, j, k);
-      std::copy(src, src + nx, dst);
-    }
-}
+void array_to_field(std::span<const double> in, Field& f) { weighted_array_to_field(in, 1.0, false, f); }
 
 void weighted_array_to_field(std::span<const double> in, double weight, bool accumulate, Field& f) {
   const int nx = f.n()[0], ny = f.n()[1], nz = f.n()[2];

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "stretched_axis.hpp"
+
 #include <random>
 
 #include "flow/sgs_models.hpp"
@@ -13,21 +15,11 @@
 namespace fast::flow {
 namespace {
 
-Axis stretched(int n, double x0, double r, bool periodic) {
-  Axis a;
-  double x = x0, w = 0.1;
-  for (int i = 0; i <= n; ++i) {
-    a.faces.push_back(x);
-    x += w;
-    w *= r;
-  }
-  a.periodic = periodic;
-  return a;
-}
+using test::stretched_axis;
 
 void expect_kernel_matches_point_function(const std::array<int, 3> n, const std::array<bool, 3> periodic, unsigned seed) {
-  const Grid g({stretched(n[0], 0.0, 1.1, periodic[0]), stretched(n[1], -0.3, 0.9, periodic[1]),
-                stretched(n[2], 1.0, 1.2, periodic[2])});
+  const Grid g({stretched_axis(n[0], 0.0, 1.1, periodic[0]), stretched_axis(n[1], -0.3, 0.9, periodic[1]),
+                stretched_axis(n[2], 1.0, 1.2, periodic[2])});
   VelocityField u(Decomposition::single(n), 1);
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> value(-2.0, 2.0);
@@ -58,7 +50,7 @@ TEST(SgsGradientKernel, MatchesThePointFunctionForEveryBoundaryCombination) {
 
 TEST(SgsGradientKernel, AxisOfOneCellHasNoDerivativeAlongIt) {
   expect_kernel_matches_point_function({6, 5, 1}, {false, false, true}, 11);
-  const Grid g({stretched(6, 0.0, 1.1, false), stretched(5, -0.3, 0.9, false), stretched(1, 0.0, 1.0, true)});
+  const Grid g({stretched_axis(6, 0.0, 1.1, false), stretched_axis(5, -0.3, 0.9, false), stretched_axis(1, 0.0, 1.0, true)});
   VelocityField u(Decomposition::single({6, 5, 1}), 1);
   for (int d = 0; d < 3; ++d)
     for (int j = -1; j <= 5; ++j)
@@ -69,8 +61,8 @@ TEST(SgsGradientKernel, AxisOfOneCellHasNoDerivativeAlongIt) {
 }
 
 TEST(SgsGradientKernel, FitsOnlyItsGridShape) {
-  const Grid a({stretched(4, 0, 1, false), stretched(6, 0, 1, false), stretched(3, 0, 1, false)});
-  const Grid b({stretched(6, 0, 1, false), stretched(4, 0, 1, false), stretched(3, 0, 1, false)});
+  const Grid a({stretched_axis(4, 0, 1, false), stretched_axis(6, 0, 1, false), stretched_axis(3, 0, 1, false)});
+  const Grid b({stretched_axis(6, 0, 1, false), stretched_axis(4, 0, 1, false), stretched_axis(3, 0, 1, false)});
   const CellGradientKernel kernel(a);
   EXPECT_TRUE(kernel.fits(a));
   EXPECT_FALSE(kernel.fits(b));

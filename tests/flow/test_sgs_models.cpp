@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "stretched_axis.hpp"
+
 #include "core/error.hpp"
 
 #include <cmath>
@@ -13,16 +15,7 @@
 namespace fast::flow {
 namespace {
 
-Axis stretched(int n, double x0, double r) {
-  Axis a;
-  double x = x0, w = 0.1;
-  for (int i = 0; i <= n; ++i) {
-    a.faces.push_back(x);
-    x += w;
-    w *= r;
-  }
-  return a;
-}
+using test::stretched_axis;
 
 // u_d = Σ_m A[d][m] x_m sampled on the staggered faces (component d on the high-d face of each cell).
 void fill_linear(const Grid& g, VelocityField& u, const double A[3][3]) {
@@ -45,7 +38,7 @@ void fill_linear(const Grid& g, VelocityField& u, const double A[3][3]) {
 }
 
 TEST(SgsModels, CellGradientIsExactForLinearFieldsOnStretchedGrids) {
-  const Grid g({stretched(6, 0.0, 1.1), stretched(5, -0.3, 0.9), stretched(4, 1.0, 1.2)});
+  const Grid g({stretched_axis(6, 0.0, 1.1), stretched_axis(5, -0.3, 0.9), stretched_axis(4, 1.0, 1.2)});
   VelocityField u(Decomposition::single({6, 5, 4}), 1);
   const double A[3][3] = {{0.5, -1.0, 0.25}, {2.0, 0.1, -0.3}, {0.7, 0.4, -0.6}};
   fill_linear(g, u, A);
@@ -62,7 +55,7 @@ TEST(SgsModels, CellGradientIsExactForLinearFieldsOnStretchedGrids) {
 }
 
 TEST(SgsModels, VremanModelMatchesKernelAndZeroInSolid) {
-  const Grid g({stretched(6, 0.0, 1.1), stretched(5, -0.3, 0.9), stretched(4, 1.0, 1.2)});
+  const Grid g({stretched_axis(6, 0.0, 1.1), stretched_axis(5, -0.3, 0.9), stretched_axis(4, 1.0, 1.2)});
   const Decomposition dec = Decomposition::single({6, 5, 4});
   VelocityField u(dec, 1);
   const double A[3][3] = {{0.5, -1.0, 0.25}, {2.0, 0.1, -0.3}, {0.7, 0.4, -0.6}};

@@ -43,6 +43,14 @@ RunResult run_example(const std::string& name, const fs::path& out, std::vector<
   return run_flow_case(o);
 }
 
+// The sphere cases on a smaller domain than the examples' (x from -4 to 10 D, sides at +-4 D:
+// blockage 1.2 %), cell size h (m, D = 1 m) near the sphere, to time.end_s = t_end (s).
+std::vector<std::string> small_sphere_domain(const std::string& h, const std::string& t_end) {
+  return {"grid.x.spacing_m=" + h, "grid.y.spacing_m=" + h, "grid.z.spacing_m=" + h, "grid.x.min_m=-4.0",
+          "grid.x.max_m=10.0",     "grid.y.min_m=-4.0",     "grid.y.max_m=4.0",      "grid.z.min_m=-4.0",
+          "grid.z.max_m=4.0",      "time.end_s=" + t_end};
+}
+
 // Column `name` of forces.csv with its time column.
 std::pair<std::vector<double>, std::vector<double>> force_history(const fs::path& out, const std::string& name) {
   const auto t = fast::read_csv(out / "forces.csv");
@@ -113,10 +121,7 @@ void record(const std::string& case_name, const std::string& quantity, double va
 TEST(BodiesValidation, SphereRe100Drag) {
   const fs::path out = fs::temp_directory_path() / "fast_validation_sphere_re100";
   const std::string h = "0.08";
-  run_example("sphere-re100", out,
-              {"grid.x.spacing_m=" + h, "grid.y.spacing_m=" + h, "grid.z.spacing_m=" + h, "grid.x.min_m=-4.0",
-               "grid.x.max_m=10.0", "grid.y.min_m=-4.0", "grid.y.max_m=4.0", "grid.z.min_m=-4.0", "grid.z.max_m=4.0",
-               "time.end_s=20.0"});
+  run_example("sphere-re100", out, small_sphere_domain(h, "20.0"));
   const auto [t, fx] = force_history(out, "sphere_Fx");
   const double q_area = 0.5 * 1.0 * 1.0 * std::numbers::pi / 4;  // rho U^2 / 2 times the frontal area, N
   const auto s = fast::stats::series_statistics(t, fx, 15.0);
@@ -178,10 +183,7 @@ TEST(BodiesValidation, CylinderRe100DragAndStrouhal) {
 TEST(BodiesValidation, SphereRe300DragAndSymmetryBreaking) {
   const fs::path out = fs::temp_directory_path() / "fast_validation_sphere_re300";
   const std::string h = "0.1";
-  run_example("sphere-re300", out,
-              {"grid.x.spacing_m=" + h, "grid.y.spacing_m=" + h, "grid.z.spacing_m=" + h, "grid.x.min_m=-4.0",
-               "grid.x.max_m=10.0", "grid.y.min_m=-4.0", "grid.y.max_m=4.0", "grid.z.min_m=-4.0", "grid.z.max_m=4.0",
-               "time.end_s=40.0"});
+  run_example("sphere-re300", out, small_sphere_domain(h, "40.0"));
   const double q_area = 0.5 * 1.0 * 1.0 * std::numbers::pi / 4;
   const double t0 = 25.0;
   const auto [t, fx] = force_history(out, "sphere_Fx");
