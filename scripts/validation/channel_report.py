@@ -187,7 +187,9 @@ def main():
         L.append(f"| {r['label']} | {r['grid']} | {r['t_end']:.1f} | {r['T']:.1f}, {r['samples']} | {r['u_tau']:.4f} | "
                  f"{r['re_tau']:.1f} | {r['ub']:.2f} | {r['uc']:.2f} | {100*r['max_err']:.1f} % | {100*r['mean_err']:.1f} % | "
                  f"{100*r['max_err_scaled']:.1f} % | {r['steps']} ({r['run_steps']} this run) | {cpu:.0f} | {nsc:.0f} | {r['status']} |")
-    L.append("\nIssue target: mean U+ within 5 % across the channel.\n")
+    verdict = "; ".join(f"{r['label']}: max {100*r['max_err']:.2f} % — {'met' if r['max_err'] <= 0.05 else 'not met'}"
+                        for r in runs)
+    L.append(f"\nIssue target: mean U+ within 5 % across the channel (the largest error over y+ in the table below). {verdict}.\n")
     L.append("![U+ against MKM](channel-uplus.svg)\n")
     L.append("![error of U+](channel-error.svg)\n")
     L.append("![kinetic energy history](channel-energy.svg)\n")
@@ -198,10 +200,21 @@ def main():
         cells = [f"{r['U'][j]:.2f} ({100*r['err'][j]:+.1f} %)".replace("+-", "-") if j < len(r["U"]) else "" for r in runs]
         L.append(f"| {runs[0]['y_plus'][j]:.1f} | {runs[0]['ref'][j]:.2f} | " + " | ".join(cells) + " |")
     L.append("\n## How this was run, and the coarse test\n")
-    L.append("* Regenerate: `scripts/validation/channel.sh build-channel /tmp/fast-channel-validation` (both models, one "
-             "thread each through the CPU-slot semaphore; `CHANNEL_SET` adds `--set` options; `CHANNEL_RESTART=1` "
-             "continues interrupted runs from their checkpoints, with the averages). Then this page and the SVGs are "
-             "rewritten by `scripts/validation/channel_report.py`.")
+    L.append("* Regenerate: `scripts/validation/channel.sh build /tmp/fast-channel-validation`: (1) Vreman from "
+             "the initial condition to t = 70 h/u_τ, averages over 30–70; (2) from its t = 70 field, Vreman on to "
+             "t = 110 with averages over 72–110 and (3) dynamic Vreman to t = 105 with averages over 80–105, the "
+             "two at once, one thread each (a restart whose `statistics.start_s` is after the checkpoint drops the "
+             "copied averages; `CHANNEL_SET` adds `--set` options; `CHANNEL_RESTART=1` continues interrupted runs). "
+             "This page and the SVGs are rewritten by `scripts/validation/channel_report.py`.")
+    L.append("* Grid: 64 × 48 × 64 (Δx+ = 17.7, Δz+ = 8.8; 48 tanh-clustered cells in y, the first 2.1 wall "
+             "units high). The earlier 32 × 48 × 32 (Δx+ = 35, Δz+ = 18) gave U+ 10.7 % (Vreman) and 10.6 % "
+             "(dynamic) above MKM at y+ 40–50, U_b+ 16.95: too coarse in x and z for the near-wall streaks.")
+    L.append("* The dynamic model from the initial condition does not trip at these resolutions: on the "
+             "transitional field the global coefficient of You & Moin's procedure lies between 0.10 and 0.41 in the "
+             "first 12 h/u_τ (history.csv `sgs_coefficient`, 32 × 48 × 32; Vreman's fixed c is 0.07), the "
+             "eddy viscosity damps the streaks and the flow relaminarizes (kinetic energy 127 → 252, the bulk "
+             "accelerating almost freely). On the developed field the same procedure gives C ≈ 0.054–0.058 "
+             "(64 × 48 × 64). So the dynamic run starts from the developed Vreman field, as LES practice does.")
     L.append("* u_τ is measured from the mean wall gradient of the first cell (y+ ≈ 1), both walls; Re_τ = u_τh/ν. "
              "In a statistically steady state the driving force fixes u_τ = 1 exactly, so a u_τ ≠ 1 means the "
              "average is not yet stationary (the bulk velocity still drifts) or the first cell under-resolves the "
@@ -209,7 +222,7 @@ def main():
     L.append("* CPU s: user + system time of the whole run (`/usr/bin/time -v`), on the shared 2-core machine "
              "with other jobs running; wall times are not meaningful there.")
     L.append("* The validation test `tests/flow/validation_channel.cpp` (label validation) runs the same case on "
-             "16 × 32 × 16 to t = 60 h/u_τ with averages over 30–60 and checks the mean momentum balance, u_τ "
+             "16 × 32 × 16 to t = 45 h/u_τ with averages over 20–45 and checks the mean momentum balance, u_τ "
              "and the sublayer U+; its numbers are in the `channel` records of docs/validation.md.")
     if os.environ.get("CHANNEL_NOTE"):
         L.append("* " + os.environ["CHANNEL_NOTE"])
