@@ -13,7 +13,11 @@ jobs=${FAST_JOBS:-$(nproc)}
 
 echo "test: unit and validation tests (Release)"
 status=0
-ctest --test-dir build -j "$jobs" -L 'unit|validation' --output-on-failure --timeout 1500 || status=1
+ctest --test-dir build -j "$jobs" -L unit --output-on-failure --timeout 1500 || status=1
+# The validation tests are whole solver runs: CTest runs $jobs of them at once, so each gets one
+# OpenMP thread (with the default of one thread per core, two runs on 2 cores took 417 s of CPU for
+# 118 s of work: oversubscribed OpenMP threads spin while they wait).
+OMP_NUM_THREADS=1 ctest --test-dir build -j "$jobs" -L validation --output-on-failure --timeout 1500 || status=1
 
 if [ -z "${FAST_SKIP_SANITIZE:-}" ]; then
   echo "test: unit tests with AddressSanitizer + UndefinedBehaviorSanitizer"
