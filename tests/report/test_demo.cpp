@@ -59,7 +59,7 @@ TEST(Demo, SummaryKeysAndValuesAgreeWithTheDynamicsModule) {
   EXPECT_NEAR(s["terminal_velocity_m_s"]["3000m"].get<double>(), v3, 0.01 * v3);
   EXPECT_NEAR(s["plausibility"]["deviation_percent"].get<double>(), 100 * (v0 - 54.5) / 54.5, 1.5);
 
-  EXPECT_NEAR(s["resolution"]["cells_per_body_length"].get<double>(), 16.0, 1e-9);  // grid "coarse"
+  EXPECT_NEAR(s["resolution"]["cells_per_body_length"].get<double>(), 20.0, 1e-9);  // the demo's grid, "20"
 
   // The dynamics module's own analysis of the exported model: the same trim, speed and modes.
   const dynamics::DynamicsAnalysis a = dynamics::analyze_model(dynamics::load_aero_model_file(s["aero_model"].get<std::string>()));
@@ -75,7 +75,7 @@ TEST(Demo, SummaryKeysAndValuesAgreeWithTheDynamicsModule) {
   EXPECT_NE(text.find(fmt::format("{:.1f} m/s at sea level", s["terminal_velocity_m_s"]["sea_level"].get<double>())),
             std::string::npos) << text;
 
-  EXPECT_NE(text.find("16 cells per body length"), std::string::npos) << text;
+  EXPECT_NE(text.find("20 cells per body length"), std::string::npos) << text;
 
   // A second `fast demo` in the same folder resumes: nothing is rerun, the same summary.
   const nlohmann::json again = report::run_demo(o);

@@ -53,7 +53,7 @@ void setup_demo(CLI::App& root) {
   auto* c = root.add_subcommand("demo",
                                 "The end-to-end job: a 50th-percentile male manikin (box pose, parachute container) -> CFD "
                                 "test over alpha -> fitted coefficients -> trim, terminal velocity, modes -> report "
-                                "(about 10 minutes on 2 cores; rerun to resume)");
+                                "(about 6 minutes on 2 cores; rerun to resume)");
   auto o = std::make_shared<fast::report::DemoOptions>();
   auto out = std::make_shared<std::string>("demo-out");
   c->add_option("-o,--output", *out, "Output folder (its own database fast.db, the test, the report, summary.json)")
