@@ -107,14 +107,13 @@ nlohmann::json run_demo(const DemoOptions& o) {
     s["plausibility"] = {{"published_belly_to_earth_m_s", kPublishedBellyToEarthSpeed_m_s},
                          {"deviation_percent", 100.0 * (v - kPublishedBellyToEarthSpeed_m_s) / kPublishedBellyToEarthSpeed_m_s},
                          {"source", "widely reported belly-to-earth fall rate (~120 mph), shared/guide/references.md"}};
-    // The fall rate depends on the mass; the drag area C_D S = 2 m g / (rho V^2) at the trim does not:
-    // references.md gives about 0.44 m^2 (80 kg at 54-55 m/s, sea level).
-    const double rho0 = 1.225, g0 = 9.80665, published_drag_area_m2 = kPublishedBellyToEarthDragArea_m2;
-    const double drag_area_m2 = 2.0 * a.model.mass_kg * g0 / (rho0 * v * v);
+    // the mass-independent drag area at the trim (sea level) against the published one
+    const double drag_area_m2 = terminal_drag_area_m2(a.model.mass_kg, rep.terminal.at(0).density_kg_m3, v);
     s["plausibility"]["mass_kg"] = a.model.mass_kg;
     s["plausibility"]["drag_area_m2"] = drag_area_m2;
-    s["plausibility"]["published_drag_area_m2"] = published_drag_area_m2;
-    s["plausibility"]["drag_area_deviation_percent"] = 100.0 * (drag_area_m2 - published_drag_area_m2) / published_drag_area_m2;
+    s["plausibility"]["published_drag_area_m2"] = kPublishedBellyToEarthDragArea_m2;
+    s["plausibility"]["drag_area_deviation_percent"] =
+        100.0 * (drag_area_m2 - kPublishedBellyToEarthDragArea_m2) / kPublishedBellyToEarthDragArea_m2;
   } else {
     s["trim"] = nullptr;
     s["modes"] = nullptr;

@@ -307,9 +307,7 @@ TestReport write_test_report(const fs::path& database, const std::string& test, 
                  "Terminal velocity of the linearized trim (US Standard Atmosphere 1976)");
       const double v0 = out.terminal[0].airspeed_m_s;
       const double dev = 100.0 * (v0 - kPublishedBellyToEarthSpeed_m_s) / kPublishedBellyToEarthSpeed_m_s;
-      // The fall rate scales with sqrt(m); the drag area C_D S = 2 m g / (rho V^2) at the trim does not, and
-      // references.md gives about 0.44 m^2 for it (80 kg at 54-55 m/s, sea level).
-      const double drag_area_m2 = 2.0 * model.mass_kg * 9.80665 / (out.terminal[0].density_kg_m3 * v0 * v0);
+      const double drag_area_m2 = terminal_drag_area_m2(model.mass_kg, out.terminal[0].density_kg_m3, v0);
       const double area_dev = 100.0 * (drag_area_m2 - kPublishedBellyToEarthDragArea_m2) / kPublishedBellyToEarthDragArea_m2;
       std::string plaus = fmt::format(
           "Plausibility: the published belly-to-earth fall rate at low altitude is about {:.1f} m/s (≈ 120 mph) for a "

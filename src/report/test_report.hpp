@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "core/units.hpp"
 #include "aero/aero_test.hpp"
 #include "dynamics/analysis.hpp"
 
@@ -66,6 +67,12 @@ struct TestReport {
 inline constexpr double kPublishedBellyToEarthSpeed_m_s = 54.5;
 // Drag area C_D S = 2 m g / (rho V^2) of the same fall: about 0.44 m^2 (80 kg, sea level; references.md).
 inline constexpr double kPublishedBellyToEarthDragArea_m2 = 0.44;
+
+// Drag area C_D S = 2 m g / (ρ V²) of a fall at terminal speed V (m²): unlike the speed, it does
+// not depend on the mass.
+inline double terminal_drag_area_m2(double mass_kg, double density_kg_m3, double speed_m_s) {
+  return 2.0 * mass_kg * units::standard_gravity_m_s2 / (density_kg_m3 * speed_m_s * speed_m_s);
+}
 
 TestReport write_test_report(const std::filesystem::path& database, const std::string& test,
                              const ReportOptions& options);

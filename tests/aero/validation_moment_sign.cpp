@@ -43,6 +43,26 @@ std::filesystem::path write_plate(const std::filesystem::path& dir, const std::s
     << "[[part]]\nname = \"plate\"\nmesh = \"" << name << ".stl\"\n";
   return dir / (name + ".toml");
 }
+// The plate tests' common settings: 50 m/s, Re 1e5, 10 cells per plate length, 3 flow lengths.
+aero::TestSpec plate_test(const std::string& name, const std::filesystem::path& config, const std::string& alpha) {
+  aero::TestSpec s;
+  s.name = name;
+  s.manikin = config.string();
+  s.alpha = alpha;
+  s.airspeed_m_s = 50;
+  s.reynolds = 1e5;
+  s.grid = "10";
+  s.flow.flow_lengths = 3;
+  return s;
+}
+
+// Runs of the real solver, two at a time.
+aero::RunOptions plate_run_options(const std::filesystem::path& solver) {
+  aero::RunOptions o;
+  o.jobs = 2;
+  o.solver.program = solver;
+  return o;
+}
 }  // namespace
 
 TEST(AeroValidation, PitchingMomentSignOfAnOffCentrePlateWithTheRealSolver) {
@@ -52,20 +72,8 @@ TEST(AeroValidation, PitchingMomentSignOfAnOffCentrePlateWithTheRealSolver) {
   const auto db = dir / "fast.db";
   // cg 0.2 m toward the head of the plate centre (plate over x ∈ [−0.7, 0.3]) and toward the feet.
   const std::pair<const char*, double> cases[] = {{"cg-forward", -0.7}, {"cg-aft", -0.3}};
-  for (const auto& [name, x0] : cases) {
-    aero::TestSpec s;
-    s.name = name;
-    s.manikin = write_plate(dir / "config", name, x0).string();
-    s.alpha = "90";
-    s.airspeed_m_s = 50;
-    s.reynolds = 1e5;
-    s.grid = "10";
-    s.flow.flow_lengths = 3;
-    aero::create_test(db, s);
-  }
-  aero::RunOptions o;
-  o.jobs = 2;
-  o.solver.program = solver;
+  for (const auto& [name, x0] : cases) aero::create_test(db, plate_test(name, write_plate(dir / "config", name, x0), "90"));
+  const aero::RunOptions o = plate_run_options(solver);
   for (const auto& [name, x0] : cases) {
     const auto r = aero::run_test(db, name, o);
     ASSERT_EQ(r.summary.succeeded, 1) << name;
@@ -96,20 +104,10 @@ TEST(AeroValidation, InclinedPlateCentreOfPressureLiesTowardTheUpstreamEdge) {
   if (!std::filesystem::exists(solver)) GTEST_SKIP() << "fast-flow not built beside this test (" << solver << ")";
   const auto dir = aero_test::scratch("moment-slope");
   const auto db = dir / "fast.db";
-  aero::TestSpec s;
-  s.name = "inclined";
-  s.manikin = write_plate(dir / "config", "centred", -0.5).string();
-  s.alpha = "60,120";
+  aero::TestSpec s = plate_test("inclined", write_plate(dir / "config", "centred", -0.5), "60,120");
   s.alpha_ref_deg = 90;
-  s.airspeed_m_s = 50;
-  s.reynolds = 1e5;
-  s.grid = "10";
-  s.flow.flow_lengths = 3;
   aero::create_test(db, s);
-  aero::RunOptions o;
-  o.jobs = 2;
-  o.solver.program = solver;
-  ASSERT_EQ(aero::run_test(db, "inclined", o).summary.succeeded, 2);
+  ASSERT_EQ(aero::run_test(db, "inclined", plate_run_options(solver)).summary.succeeded, 2);
   const auto res = aero::load_results(db, "inclined");
   for (const auto& r : res.runs) {
     const auto& m = res.results.at(r.id);
