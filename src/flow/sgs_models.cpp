@@ -73,15 +73,18 @@ void VremanModel::compute(const Grid& g, const VelocityField& u, Field& nu_t) {
   if (!solid_.empty() && solid_.size() != cells)
     throw InputError(ErrorContext{.key = "solid mask", .value = std::to_string(solid_.size()),
                                   .expected = fmt::format("{} cells", cells)});
+  const bool update = settings_.dynamic && calls_ % settings_.update_every == 0;
+  if (!settings_.dynamic) coefficient_ = settings_.constant;
+  // the cell-centred velocities, unless neither the dynamic procedure nor ν_t needs them (C = 0)
   if (!gradients_ || !gradients_->fits(g)) gradients_.emplace(g);
-  gradients_->load(g, u, parallel_worth(static_cast<long long>(cells)));
+  if (update || coefficient_ != 0.0) gradients_->load(g, u, parallel_worth(static_cast<long long>(cells)));
   const CellGradientKernel& grad = *gradients_;
   const double* wx = g.metrics[0].w();
   const double* wy = g.metrics[1].w();
   const double* wz = g.metrics[2].w();
 
   // 1. the coefficient: fixed, or the dynamic global one every `update_every` calls
-  if (settings_.dynamic && calls_ % settings_.update_every == 0) {
+  if (update) {
     if (fluid_.size() != cells) {
       fluid_.assign(cells, 1);
       for (std::size_t c = 0; c < solid_.size(); ++c) fluid_[c] = solid_[c] ? 0 : 1;
@@ -100,7 +103,6 @@ void VremanModel::compute(const Grid& g, const VelocityField& u, Field& nu_t) {
     coefficient_ = last_.coefficient;
   }
   ++calls_;
-  if (!settings_.dynamic) coefficient_ = settings_.constant;
 
   // 2. ν_t = C Π in fluid cells, 0 in solid ones
   const double c = coefficient_;
