@@ -33,6 +33,29 @@ ImmersedBody box_body(const std::string& name, Eigen::Vector3d lo, Eigen::Vector
   return place_body(name, mesh::box<frame::Body>(lo, hi), p);
 }
 
+// The flow past a cube of the solver tests: a 4 x 2 x 2 m box of 32 x 16 x 16 cells, uniform inflow
+// of 1 m/s at x_min, convective outflow at x_max, free-slip sides, nu = 0.02 m^2/s; the 0.5 m cube at
+// x = 1.0-1.5 m (Re = U D / nu = 25, 4 cells across), moments about its centre.
+constexpr double kCubeFlowNu = 0.02;  // m^2/s
+
+BoundarySet cube_flow_boundaries() {
+  BoundarySet bc;
+  bc.faces[0] = {BoundaryType::inflow, {1.0, 0, 0}};
+  bc.faces[1] = {BoundaryType::outflow, {}};
+  for (int f = 2; f < 6; ++f) bc.faces[static_cast<std::size_t>(f)].type = BoundaryType::free_slip;
+  return bc;
+}
+
+FlowSolver cube_flow_solver() {
+  SolverSettings st;
+  st.nu = kCubeFlowNu;
+  return FlowSolver(Grid({uniform(32, 0, 4), uniform(16, 0, 2), uniform(16, 0, 2)}), cube_flow_boundaries(), st);
+}
+
+std::vector<ImmersedBody> cube_flow_body() {
+  return {box_body("cube", {1.0, 0.75, 0.75}, {1.5, 1.25, 1.25}, {1.25, 1.0, 1.0})};
+}
+
 TEST(ImmersedForcing, RemovesTheMomentumOfSolidFacesAndZeroesThem) {
   const Grid g({uniform(10, 0, 1), uniform(10, 0, 1), uniform(10, 0, 1)});
   // 4×2×4 solid cells; reference point 0.2 m below the body's centre in y
@@ -202,16 +225,11 @@ class BalanceProbe : public ForcingHook {
 // The per-stage momentum identity on a cube at Re 25 (4 cells across), without and with the Vreman
 // eddy viscosity (full stress form, variable ν): round-off, not a truncation error.
 void check_balance(bool les) {
-  BoundarySet bc;
-  bc.faces[0] = {BoundaryType::inflow, {1.0, 0, 0}};
-  bc.faces[1] = {BoundaryType::outflow, {}};
-  for (int f = 2; f < 6; ++f) bc.faces[static_cast<std::size_t>(f)].type = BoundaryType::free_slip;
-  SolverSettings st;
-  st.nu = 0.02;
-  FlowSolver s(Grid({uniform(32, 0, 4), uniform(16, 0, 2), uniform(16, 0, 2)}), bc, st);
-  const std::vector<ImmersedBody> bodies{box_body("cube", {1.0, 0.75, 0.75}, {1.5, 1.25, 1.25}, {1.25, 1.0, 1.0})};
+  const BoundarySet bc = cube_flow_boundaries();
+  FlowSolver s = cube_flow_solver();
+  const std::vector<ImmersedBody> bodies = cube_flow_body();
   const SolidMask mask = build_solid_mask(s.grid(), bodies);
-  auto probe = std::make_unique<BalanceProbe>(s.grid(), bc, bodies, mask, st.nu);
+  auto probe = std::make_unique<BalanceProbe>(s.grid(), bc, bodies, mask, kCubeFlowNu);
   BalanceProbe* pr = probe.get();
   pr->solver = &s;
   s.set_forcing(std::move(probe));
@@ -240,14 +258,8 @@ TEST(ImmersedForcing, SurfaceMomentumBalanceEqualsTheForcingIntegralWithEddyVisc
 // The library's step-by-step split (BalancedDirectForcing): the forcing integral the solver reports
 // equals pressure + convective + viscous parts every step (from the second on), to round-off.
 TEST(ImmersedForcing, BalancedForcingSplitsTheForcingIntegralEveryStep) {
-  BoundarySet bc;
-  bc.faces[0] = {BoundaryType::inflow, {1.0, 0, 0}};
-  bc.faces[1] = {BoundaryType::outflow, {}};
-  for (int f = 2; f < 6; ++f) bc.faces[static_cast<std::size_t>(f)].type = BoundaryType::free_slip;
-  SolverSettings st;
-  st.nu = 0.02;
-  FlowSolver s(Grid({uniform(32, 0, 4), uniform(16, 0, 2), uniform(16, 0, 2)}), bc, st);
-  const std::vector<ImmersedBody> bodies{box_body("cube", {1.0, 0.75, 0.75}, {1.5, 1.25, 1.25}, {1.25, 1.0, 1.0})};
+  FlowSolver s = cube_flow_solver();
+  const std::vector<ImmersedBody> bodies = cube_flow_body();
   const SolidMask mask = build_solid_mask(s.grid(), bodies);
   auto hook = std::make_unique<BalancedDirectForcing>(s, bodies, mask);
   const BalancedDirectForcing* h = hook.get();
@@ -276,14 +288,8 @@ TEST(ImmersedForcing, BalancedForcingSplitsTheForcingIntegralEveryStep) {
 
 TEST(ImmersedForcing, SolverRunPastACube) {
   // Re = U D / ν = 1 × 0.5 / 0.02 = 25; 4 cells across the cube; inflow / convective outflow
-  BoundarySet bc;
-  bc.faces[0] = {BoundaryType::inflow, {1.0, 0, 0}};
-  bc.faces[1] = {BoundaryType::outflow, {}};
-  for (int f = 2; f < 6; ++f) bc.faces[static_cast<std::size_t>(f)].type = BoundaryType::free_slip;
-  SolverSettings st;
-  st.nu = 0.02;
-  FlowSolver s(Grid({uniform(32, 0, 4), uniform(16, 0, 2), uniform(16, 0, 2)}), bc, st);
-  const std::vector<ImmersedBody> bodies{box_body("cube", {1.0, 0.75, 0.75}, {1.5, 1.25, 1.25}, {1.25, 1.0, 1.0})};
+  FlowSolver s = cube_flow_solver();
+  const std::vector<ImmersedBody> bodies = cube_flow_body();
   const SolidMask mask = build_solid_mask(s.grid(), bodies);
   ASSERT_EQ(mask.solid_cells(), 64u);
   s.set_forcing(std::make_unique<DirectForcing>(s.grid(), bodies, mask));
@@ -296,9 +302,9 @@ TEST(ImmersedForcing, SolverRunPastACube) {
     ASSERT_LT(s.max_divergence(), 1e-9) << "step " << n;
     if (n >= 120) {
       forcing_drag += s.last_loads()[0].momentum[0];
-      surface_drag += surface_loads(s.grid(), bodies, mask, s.state().u, s.state().p, st.nu)[0].force().x();
+      surface_drag += surface_loads(s.grid(), bodies, mask, s.state().u, s.state().p, kCubeFlowNu)[0].force().x();
       geometric_drag +=
-          surface_loads(s.grid(), bodies, mask, s.state().u, s.state().p, st.nu, SurfaceStress::extrapolated)[0].force().x();
+          surface_loads(s.grid(), bodies, mask, s.state().u, s.state().p, kCubeFlowNu, SurfaceStress::extrapolated)[0].force().x();
       ++samples;
     }
   }

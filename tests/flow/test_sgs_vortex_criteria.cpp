@@ -8,15 +8,12 @@
 #include <cmath>
 #include <numbers>
 
+#include "gradient_tensor.hpp"
+
 namespace fast::flow {
 namespace {
 
-GradientTensor alpha_of(const double G[3][3]) {
-  GradientTensor a{};
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) a[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = G[j][i];
-  return a;
-}
+using test::alpha_of;
 
 TEST(VortexCriteria, SolidBodyRotation) {
   // eigenvalues 0, ±iΩ: λ_ci = Ω; ‖Ω‖² = 2·(Ω)²·... Q = Ω²

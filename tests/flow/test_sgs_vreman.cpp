@@ -8,16 +8,12 @@
 
 #include "core/error.hpp"
 
+#include "gradient_tensor.hpp"
+
 namespace fast::flow {
 namespace {
 
-// α from the Cartesian gradient G_ij = ∂u_i/∂x_j (α = Gᵀ).
-GradientTensor alpha_of(const double G[3][3]) {
-  GradientTensor a{};
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) a[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = G[j][i];
-  return a;
-}
+using test::alpha_of;
 
 TEST(SgsVreman, SolidBodyRotation) {
   // u = (−Ω y, Ω x, 0): α_12 = ∂v/∂x = Ω, α_21 = ∂u/∂y = −Ω.

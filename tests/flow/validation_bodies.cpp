@@ -25,23 +25,13 @@
 #include "core/statistics.hpp"
 #include "core/validation_record.hpp"
 #include "flow/run.hpp"
+#include "run_example.hpp"
 
 using namespace fast::flow;
+using fast::flow::test::run_example;
 namespace fs = std::filesystem;
 
 namespace {
-
-RunResult run_example(const std::string& name, const fs::path& out, std::vector<std::string> overrides) {
-  RunOptions o;
-  o.case_file = fs::path("examples/validation") / name / "case.toml";
-  o.output_dir = out;
-  static const std::string no_vtk = "output.vtk=false";
-  overrides.push_back(no_vtk);
-  o.overrides = std::move(overrides);
-  o.progress = false;
-  fs::remove_all(out);
-  return run_flow_case(o);
-}
 
 // The sphere cases on a smaller domain than the examples' (x from -4 to 10 D, sides at +-4 D:
 // blockage 1.2 %), cell size h (m, D = 1 m) near the sphere, to time.end_s = t_end (s).

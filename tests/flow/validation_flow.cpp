@@ -13,8 +13,10 @@
 
 #include "core/csv.hpp"
 #include "flow/run.hpp"
+#include "run_example.hpp"
 
 using namespace fast::flow;
+using fast::flow::test::run_example;
 namespace fs = std::filesystem;
 
 namespace {
@@ -52,17 +54,6 @@ std::pair<std::vector<double>, std::vector<double>> last_profile(const fs::path&
       v.push_back(r[t.column(value)]);
     }
   return {x, v};
-}
-
-RunResult run_example(const std::string& name, const fs::path& out, std::vector<std::string> overrides) {
-  RunOptions o;
-  o.case_file = fs::path("examples/validation") / name / "case.toml";
-  o.output_dir = out;
-  o.overrides = std::move(overrides);
-  o.overrides.emplace_back(std::string_view("output.vtk=false"));
-  o.progress = false;
-  fs::remove_all(out);
-  return run_flow_case(o);
 }
 
 void cavity(int re, int column, double tol_u, double tol_v) {
