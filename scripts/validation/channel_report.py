@@ -97,7 +97,7 @@ def mkm_bulk():
     return sum(0.5 * (up[i] + up[i + 1]) * (y[i + 1] - y[i]) for i in range(len(y) - 1))
 
 
-COLOURS = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd"]
+COLOURS = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf"]
 
 
 def svg_plot(path, series, xlabel, ylabel, xlog=False, title=""):
@@ -158,14 +158,14 @@ def main():
     keep = [i for i, v in enumerate(ref_y) if v >= 0.5]
     series = [("MKM DNS, Re_tau = 178", [ref_y[i] for i in keep], [ref_u[i] for i in keep], "black", False)]
     for i, r in enumerate(runs):
-        series.append((f"{r['label']} {r['grid']}", r["y_plus"], r["U"], COLOURS[i % 4], True))
+        series.append((f"{r['label']} {r['grid']}", r["y_plus"], r["U"], COLOURS[i % len(COLOURS)], True))
     svg_plot(os.path.join(docdir, "channel-uplus.svg"), series, "y+", "U+", xlog=True,
              title="Channel Re_tau = 180: mean velocity")
     svg_plot(os.path.join(docdir, "channel-error.svg"),
-             [(f"{r['label']} {r['grid']}", r["y_plus"], [100 * e for e in r["err"]], COLOURS[i % 4], False)
+             [(f"{r['label']} {r['grid']}", r["y_plus"], [100 * e for e in r["err"]], COLOURS[i % len(COLOURS)], False)
               for i, r in enumerate(runs)], "y+", "|U+ - MKM| / MKM, %", xlog=True, title="Error of U+ against MKM")
     svg_plot(os.path.join(docdir, "channel-energy.svg"),
-             [(f"{r['label']} {r['grid']}", r["t"], r["ke"], COLOURS[i % 4], False) for i, r in enumerate(runs)],
+             [(f"{r['label']} {r['grid']}", r["t"], r["ke"], COLOURS[i % len(COLOURS)], False) for i, r in enumerate(runs)],
              "t u_tau / h", "volume mean |u|^2/2 (u_tau^2)", title="Transition and statistically steady state")
     L = []
     L.append("# Turbulent channel at Re_tau = 180 (Vreman and dynamic Vreman LES) against Moser, Kim & Mansour\n")
@@ -200,15 +200,22 @@ def main():
         cells = [f"{r['U'][j]:.2f} ({100*r['err'][j]:+.1f} %)".replace("+-", "-") if j < len(r["U"]) else "" for r in runs]
         L.append(f"| {runs[0]['y_plus'][j]:.1f} | {runs[0]['ref'][j]:.2f} | " + " | ".join(cells) + " |")
     L.append("\n## How this was run, and the coarse test\n")
-    L.append("* Regenerate: `scripts/validation/channel.sh build /tmp/fast-channel-validation`: (1) Vreman from "
-             "the initial condition to t = 70 h/u_τ, averages over 30–70; (2) from its t = 70 field, Vreman on to "
-             "t = 110 with averages over 72–110 and (3) dynamic Vreman to t = 105 with averages over 80–105, the "
-             "two at once, one thread each (a restart whose `statistics.start_s` is after the checkpoint drops the "
-             "copied averages; `CHANNEL_SET` adds `--set` options; `CHANNEL_RESTART=1` continues interrupted runs). "
-             "This page and the SVGs are rewritten by `scripts/validation/channel_report.py`.")
-    L.append("* Grid: 64 × 48 × 64 (Δx+ = 17.7, Δz+ = 8.8; 48 tanh-clustered cells in y, the first 2.1 wall "
-             "units high). The earlier 32 × 48 × 32 (Δx+ = 35, Δz+ = 18) gave U+ 10.7 % (Vreman) and 10.6 % "
-             "(dynamic) above MKM at y+ 40–50, U_b+ 16.95: too coarse in x and z for the near-wall streaks.")
+    L.append("* Regenerate: `scripts/validation/channel.sh build /tmp/fast-channel-validation`. On 64 × 48 × 64: "
+             "(1) Vreman from the initial condition to t = 70 h/u_τ, averages over 30–70; (2) from its t = 70 "
+             "field, Vreman on to t = 110 with averages over 72–110 and (3) dynamic Vreman to t = 105 with "
+             "averages over 80–105. On 96 × 48 × 96: (4) Vreman from the initial condition to t = 40, then from "
+             "that field Vreman and dynamic Vreman to t = 80, both averaged over 45–80. Continuations run two at "
+             "once, one thread each; a restart whose `statistics.start_s` is after the checkpoint drops the copied "
+             "averages; `CHANNEL_SET` adds `--set` options; `CHANNEL_RESTART=1` continues interrupted runs; "
+             "`CHANNEL_FINE=0` skips the finer grid. This page and the SVGs are rewritten by "
+             "`scripts/validation/channel_report.py`.")
+    L.append("* Grids: 64 × 48 × 64 (Δx+ = 17.7, Δz+ = 8.8) and 96 × 48 × 96 (Δx+ = 11.8, Δz+ = 5.9), both with "
+             "48 tanh-clustered cells in y, the first 2.1 wall units high. The earlier 32 × 48 × 32 (Δx+ = 35, "
+             "Δz+ = 18) gave U+ 10.7 % (Vreman) and 10.6 % (dynamic) above MKM at y+ 40–50, U_b+ 16.95: too "
+             "coarse in x and z for the near-wall streaks. The error is largest in the buffer and log layers "
+             "(y+ 25–60), where the too-wide resolved streaks and the model's eddy viscosity (∝ Δ², so it falls "
+             "with the grid) under-mix; it falls with both the grid and the dynamic coefficient (C ≈ 0.055 "
+             "against the fixed 0.07).")
     L.append("* The dynamic model from the initial condition does not trip at these resolutions: on the "
              "transitional field the global coefficient of You & Moin's procedure lies between 0.10 and 0.41 in the "
              "first 12 h/u_τ (history.csv `sgs_coefficient`, 32 × 48 × 32; Vreman's fixed c is 0.07), the "
