@@ -241,9 +241,10 @@ Issue 6, item 7 (without the channel): the immersed-body solver (`fast-flow` wit
 sections, stair-step bodies, direct forcing, forces from the momentum the forcing absorbs) against
 published flows past a sphere and a circular cylinder.
 
-Regenerate: `scripts/validation/bodies.sh [BUILD_DIR] [OUT_DIR]` (from the project root; on the
-shared machine with `HEAVY=/work/notes/heavy`); the resolutions per case are the `RES_<case>`
-variables of the script. The tables below are written by `scripts/validation/bodies_analyse.py`
+Regenerate: `scripts/validation/bodies.sh [BUILD_DIR] [OUT_DIR]` from the project root, or
+`ninja -C build bench-validation-bodies` in a build configured with `-DFAST_BUILD_BENCH=ON` (a
+`HEAVY` prefix queues each run, e.g. behind a CPU-slot semaphore); the resolutions per case are the
+`RES_<case>` variables of the script. The tables below are written by `scripts/validation/bodies_analyse.py`
 from the runs' `forces.csv`, `summary.json` and `probes/wake_centreline.csv`. The coarse test is
 `tests/flow/validation_bodies.cpp` (label `validation`, records in section `bodies`).
 

@@ -200,7 +200,8 @@ def main():
         cells = [f"{r['U'][j]:.2f} ({100*r['err'][j]:+.1f} %)".replace("+-", "-") if j < len(r["U"]) else "" for r in runs]
         L.append(f"| {runs[0]['y_plus'][j]:.1f} | {runs[0]['ref'][j]:.2f} | " + " | ".join(cells) + " |")
     L.append("\n## How this was run, and the coarse test\n")
-    L.append("* Regenerate: `scripts/validation/channel.sh build /tmp/fast-channel-validation`. On 64 × 48 × 64: "
+    L.append("* Regenerate: `scripts/validation/channel.sh build /tmp/fast-channel-validation` (or `ninja -C build "
+             "bench-validation-channel` with `-DFAST_BUILD_BENCH=ON`). On 64 × 48 × 64: "
              "(1) Vreman from the initial condition to t = 70 h/u_τ, averages over 30–70; (2) from its t = 70 "
              "field, Vreman on to t = 110 with averages over 72–110 and (3) dynamic Vreman to t = 105 with "
              "averages over 80–105. On 96 × 48 × 96: (4) Vreman from the initial condition to t = 40, then from "
