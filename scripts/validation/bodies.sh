@@ -24,7 +24,7 @@ CASES=${CASES:-"cylinder-re100 sphere-re100 sphere-re300 cylinder-re3900"}
 : "${RES_cylinder_re100:=16 24 32}"
 : "${RES_sphere_re100:=12.5 16 20}"
 : "${RES_sphere_re300:=12.5 20}"
-: "${RES_cylinder_re3900:=16}"
+: "${RES_cylinder_re3900:=8 16 24}"
 # the drag of the steady Re 100 sphere changes by < 0.1 % after t = 15 (runs of 2026-12-13 used 25)
 : "${END_sphere_re100:=25}"
 HEAVY=${HEAVY:-env}  # env: run directly
@@ -38,6 +38,10 @@ run_case() {  # case res
   h=$(python3 -c "print(repr(1.0 / $res))")
   local args=(--set "grid.x.spacing_m=$h" --set "grid.y.spacing_m=$h")
   [[ $name == sphere-* ]] && args+=(--set "grid.z.spacing_m=$h")
+  # the Re 3900 LES is refined in the span too, at a fixed aspect dz = (pi/2) h: 2 res cells over
+  # the span of pi D (32 at the case's 16 cells/D). With the span's 32 cells kept at 32 cells/D
+  # (dz = pi h) the wake stayed nearly two-dimensional (docs/validation/bodies.md)
+  [[ $name == cylinder-re3900 ]] && args+=(--set "grid.z.cells=$(python3 -c "print(round(2 * $res))")")
   local endvar="END_${name//-/_}"
   [[ -n "${!endvar:-}" ]] && args+=(--set "time.end_s=${!endvar}")
   rm -rf "$dir"
