@@ -61,7 +61,8 @@ def analyse(label, out):
     Uf = [0.5 * (U[j] + U[n - 1 - j]) for j in range(half)]
     ref_y, ref_u = mkm()
     ref = [interp(ref_y, ref_u, v) for v in yp]
-    err = [abs(a - b) / b for a, b in zip(Uf, ref)]
+    signed_err = [(a - b) / b for a, b in zip(Uf, ref)]
+    err = [abs(e) for e in signed_err]
     err_scaled = [abs(a / u_tau - interp(ref_y, ref_u, v * u_tau)) / interp(ref_y, ref_u, v * u_tau) for a, v in zip(Uf, yp)]
     # bulk velocity: integrate the cell-centred profile with the cell widths (faces from the centres)
     faces = [0.0]
@@ -78,7 +79,7 @@ def analyse(label, out):
                 "cells": math.prod(int(v) for v in os.environ["CHANNEL_GRID"].split("x")) if "CHANNEL_GRID" in os.environ else None,
                 "grid": None}
     return {
-        "label": label, "out": out, "y_plus": yp, "U": Uf, "ref": ref, "err": err, "err_scaled": err_scaled,
+        "label": label, "out": out, "y_plus": yp, "U": Uf, "ref": ref, "err": err, "signed_err": signed_err, "err_scaled": err_scaled,
         "max_err": max(err), "mean_err": sum(err) / len(err), "max_err_scaled": max(err_scaled),
         "u_tau": u_tau, "tau_b": tau_b, "tau_t": tau_t, "re_tau": u_tau / NU, "ub": ub,
         "uc": 0.5 * (U[half - 1] + U[n - half]) if n % 2 == 0 else U[half],
@@ -197,7 +198,7 @@ def main():
     L.append("| y+ | MKM U+ | " + " | ".join(f"{r['label']} U+ (err)" for r in runs) + " |")
     L.append("|---|---|" + "---|" * len(runs))
     for j in range(len(runs[0]["y_plus"])):
-        cells = [f"{r['U'][j]:.2f} ({100*r['err'][j]:+.1f} %)".replace("+-", "-") if j < len(r["U"]) else "" for r in runs]
+        cells = [f"{r['U'][j]:.2f} ({100*r['signed_err'][j]:+.1f} %)".replace("-", "−") if j < len(r["U"]) else "" for r in runs]
         L.append(f"| {runs[0]['y_plus'][j]:.1f} | {runs[0]['ref'][j]:.2f} | " + " | ".join(cells) + " |")
     L.append("\n## How this was run, and the coarse test\n")
     L.append("* Regenerate: `scripts/validation/channel.sh build /tmp/fast-channel-validation` (or `ninja -C build "
