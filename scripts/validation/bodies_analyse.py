@@ -229,7 +229,10 @@ def richardson(points):
                 return f1 + (f1 - f2) / (r21 ** p - 1), p, f"observed order p = {p:.2f}"
             label = f"monotone, but observed order {p:.1f} out of range; p = 1 assumed"
         else:
-            label = "oscillatory over 3 grids; p = 1 assumed"
+            # no extrapolation from an oscillating sequence (Celik et al. 2008): the spread of the
+            # three grids is the uncertainty
+            lo, hi = min(f1, f2, f3), max(f1, f2, f3)
+            return math.nan, math.nan, f"oscillatory over 3 grids, no extrapolation: {lo:.4g}–{hi:.4g}"
     else:
         label = "2 grids; p = 1 assumed"
     return f1 + (f1 - f2) / (r21 - 1), 1.0, label
@@ -290,8 +293,10 @@ t_end). C_d: window mean; ± its standard error from 10 batch means. C_l: cylind
 sphere — magnitude of the mean lateral force coefficient (the Re 300 wake chooses its plane at
 random). St: peak of the Hann-windowed periodogram of the lift (the sphere's lift projected on its
 mean direction). L_r: first sign change of the time-mean u on the centreline probe. Grid convergence:
-Richardson extrapolation with the observed order from three grids when the convergence is monotone,
-otherwise (oscillatory, as stair-step bodies often give, or two grids) with p = 1 assumed, labelled.
+Richardson extrapolation with the observed order from three grids when the convergence is monotone
+(p = 1 assumed, labelled, when the observed order is outside 0.3–4 or there are only two grids); an
+oscillating sequence over three grids, as stair-step bodies often give, is not extrapolated: its
+range is given instead (Celik et al., J. Fluids Eng. 130 (2008) 078001).
 """
 
 
@@ -325,14 +330,24 @@ separation on a stair-step cylinder changes with the grid — so its tolerance i
   puts the flow just at the onset of shedding (Re ≈ 270–280 for the real sphere). At 12.5 cells/D
   the wake did not oscillate at all (C_d 0.619, −5.7 %). 20 cells/D: 1.22 M cells, 7015 steps to
   t = 150, 1124 s of CPU on one thread.
-* Cylinder, Re 3900, Vreman LES at the case's 16 cells/D × 32 spanwise cells: **C_d = 1.162 (+14 %
-  against 0.99–1.04), St = 0.177 (−16 % against 0.208–0.215), L_r = 1.59 D (1.35–1.56)** — not a
-  grid-converged LES: the references resolve the boundary layer with ~1e-3 D at the wall (body-fitted)
-  or ~D/50 Cartesian; here the stair-step surface is D/16 and the laminar boundary layer (thickness
-  ~ D/√Re ≈ D/60) is not resolved, so the separation point and the shear layers are wrong. 502 k
-  cells, 4154 steps to t = 80, 469 s of CPU on one thread (with the gradient kernel of
-  sgs_gradient_kernel.hpp). A 32 cells/D run (≈ 2 M cells, ≈ 8300 steps, about 1 CPU hour) is the
-  next step; not run in this session.
+* Cylinder, Re 3900, Vreman LES, refined in all three directions at a fixed aspect (Δz = (π/2) h:
+  8, 16, 24 cells/D with 16, 32, 48 cells over the span π D): **C_d = 1.141, 1.162, 1.211; St =
+  0.219, 0.177, 0.204; L_r = 1.28, 1.59, 1.07 D** against 0.99–1.04, 0.208–0.215 and 1.35–1.56 D.
+  Not grid-converged, and no extrapolation is possible: C_d rises with refinement (+19 % at 24
+  cells/D), St and L_r oscillate. The references resolve the wall with ~1e-3 D (body-fitted) or
+  ~D/50–D/100 Cartesian; here the stair-step surface is D/8–D/24, the laminar boundary layer (~D/√Re
+  ≈ D/60 thick) is not resolved, and the steps are a roughness of height h (k/D = 0.04 at 24 cells/D),
+  which moves separation and the shear-layer transition. The issue sets no target for this case; the
+  table is its grid study. 24 cells/D: 1.17 M cells, 6746 steps to t = 80, 2360 s of CPU on one
+  thread.
+* Cylinder, Re 3900, the span not refined: at 32 cells/D with the case's 32 spanwise cells (Δz = π h,
+  1.10 M cells, 9496 steps, 2791 CPU s) the wake stayed nearly two-dimensional: the lift amplitude
+  grew through the run to C_l' = 0.76 (0.95 over t = 72–80), C_d = 1.41, L_r = 0.53 D, St = 0.183 —
+  the signature of 2-D shedding. With Δz ten times Δx, Vreman's eddy viscosity (built with Δ_m² per
+  direction) is large wherever the flow varies along the span and damps the three-dimensional
+  instability. So bodies.sh now refines the span with the cross-section (2 res cells over π D); the
+  8 cells/D run of the table above has 16 spanwise cells (it had 32 before: C_d 1.049, St 0.222,
+  L_r 1.80). The two fixed-span runs are not in the table.
 * Cylinder, Re 100, domain size: in the first domain (x −10…25 D, y ±25 D: 2 % blockage with
   free-slip sides) the Strouhal number was the same on all three grids, 0.1695–0.1702 at 16–32
   cells/D, 2.5–3.2 % above the 2-D DNS range 0.164–0.166 — not a resolution error. At 16 cells/D
@@ -349,8 +364,7 @@ separation on a stair-step cylinder changes with the grid — so its tolerance i
 * Measured cost without a subgrid model: 115–130 ns/cell/step on one thread (CPU time of the
   sphere runs, machine shared).
 * Stair-step bodies converge irregularly (the solid cell set jumps as the grid refines), so the
-  Richardson estimates from fewer than three grids, or oscillatory ones, use p = 1 and are
-  indicative only.
+  Richardson estimates from two grids, or with p = 1 assumed, are indicative only.
 """
 
 
@@ -448,12 +462,14 @@ def main():
             err = 100 * (fine - ref) / ref
             rtxt = "—"
             rerr = "—"
-            if rich:
+            if rich and math.isnan(rich[0]):
+                rtxt = rich[2]
+            elif rich:
                 rtxt = f"{rich[0]:.3f} ({rich[2]})"
                 rerr = f"{100 * (rich[0] - ref) / ref:+.1f} %"
             lines.append(f"| {q} | {ref:g} | {src} | {fine:.4f} ({done[0]['res']:g}/D) | {err:+.1f} % | {rtxt} | {rerr} |")
             results[name][q] = {"value": fine, "res": done[0]["res"], "reference": ref, "error_pct": err,
-                                "richardson": rich[0] if rich else None}
+                                "richardson": rich[0] if rich and not math.isnan(rich[0]) else None}
         if cfg["target"] and done:
             q, tol = cfg["target"]
             if q in results[name]:
