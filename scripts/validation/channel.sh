@@ -74,7 +74,7 @@ wait
 
 reports=("Vreman, averages 30-70=$out/vreman" "Vreman, averages 72-110=$out/vreman-long" "dynamic Vreman=$out/dynamic-vreman")
 if [[ "${CHANNEL_FINE:-1}" == 1 ]]; then
-  # 4. the finer grid: spin-up with Vreman to t = 40, then both models to t = 85 from that field
+  # 4. the finer grid: spin-up with Vreman to t = 40, then both models to t = 80 from that field
   fine=(--set grid.x.cells=96 --set grid.z.cells=96)
   restart=()
   [[ "${CHANNEL_RESTART:-0}" == 1 && -f "$out/fine-spinup/checkpoint.bin" ]] && restart=(--restart)
@@ -86,7 +86,7 @@ if [[ "${CHANNEL_FINE:-1}" == 1 ]]; then
   run_from fine-spinup fine-vreman vreman 80 45 "${fine[@]}" &
   run_from fine-spinup fine-dynamic-vreman dynamic-vreman 80 45 "${fine[@]}" &
   wait
-  reports+=("Vreman=$out/fine-vreman" "dynamic Vreman=$out/fine-dynamic-vreman")
+  reports+=("Vreman, averages 45-80=$out/fine-vreman" "dynamic Vreman, averages 45-80=$out/fine-dynamic-vreman")
 fi
 
 python3 scripts/validation/channel_report.py docs/validation/channel.md "${reports[@]}"
