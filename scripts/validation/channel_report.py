@@ -188,7 +188,7 @@ def main():
         L.append(f"| {r['label']} | {r['grid']} | {r['t_end']:.1f} | {r['T']:.1f}, {r['samples']} | {r['u_tau']:.4f} | "
                  f"{r['re_tau']:.1f} | {r['ub']:.2f} | {r['uc']:.2f} | {100*r['max_err']:.1f} % | {100*r['mean_err']:.1f} % | "
                  f"{100*r['max_err_scaled']:.1f} % | {r['steps']} ({r['run_steps']} this run) | {cpu:.0f} | {nsc:.0f} | {r['status']} |")
-    verdict = "; ".join(f"{r['label']}: max {100*r['max_err']:.2f} % — {'met' if r['max_err'] <= 0.05 else 'not met'}"
+    verdict = "; ".join(f"{r['label']} ({r['grid']}): max {100*r['max_err']:.2f} % — {'met' if r['max_err'] <= 0.05 else 'not met'}"
                         for r in runs)
     L.append(f"\nIssue target: mean U+ within 5 % across the channel (the largest error over y+ in the table below). {verdict}.\n")
     L.append("![U+ against MKM](channel-uplus.svg)\n")
