@@ -343,9 +343,10 @@ separation on a stair-step cylinder changes with the grid — so its tolerance i
 * Cylinder, Re 3900, the span not refined: at 32 cells/D with the case's 32 spanwise cells (Δz = π h,
   1.10 M cells, 9496 steps, 2791 CPU s) the wake stayed nearly two-dimensional: the lift amplitude
   grew through the run to C_l' = 0.76 (0.95 over t = 72–80), C_d = 1.41, L_r = 0.53 D, St = 0.183 —
-  the signature of 2-D shedding. With Δz ten times Δx, Vreman's eddy viscosity (built with Δ_m² per
-  direction) is large wherever the flow varies along the span and damps the three-dimensional
-  instability. So bodies.sh now refines the span with the cross-section (2 res cells over π D); the
+  the signature of 2-D shedding. A likely cause (not tested further): with Δz ten times Δx, Vreman's
+  eddy viscosity, built with Δ_m² per direction, is large wherever the flow varies along the span
+  and damps the three-dimensional instability; the span's 10 cells per D also barely resolve the
+  mode-B structures (λ ≈ 0.8–1 D). So bodies.sh now refines the span with the cross-section (2 res cells over π D); the
   8 cells/D run of the table above has 16 spanwise cells (it had 32 before: C_d 1.049, St 0.222,
   L_r 1.80). The two fixed-span runs are not in the table.
 * Cylinder, Re 100, domain size: in the first domain (x −10…25 D, y ±25 D: 2 % blockage with
