@@ -215,9 +215,9 @@ def main():
              "48 tanh-clustered cells in y, the first 2.1 wall units high. The earlier 32 × 48 × 32 (Δx+ = 35, "
              "Δz+ = 18) gave U+ 10.7 % (Vreman) and 10.6 % (dynamic) above MKM at y+ 40–50, U_b+ 16.95: too "
              "coarse in x and z for the near-wall streaks. The error is largest in the buffer and log layers "
-             "(y+ 25–60), where the too-wide resolved streaks and the model's eddy viscosity (∝ Δ², so it falls "
-             "with the grid) under-mix; it falls with both the grid and the dynamic coefficient (C ≈ 0.055 "
-             "against the fixed 0.07).")
+             "(y+ 25–60). It falls with the grid (Vreman 5.0–5.8 % → 3.4 %, dynamic Vreman 4.4 % → 4.0 % from "
+             "64 × 48 × 64 to 96 × 48 × 96). The dynamic coefficient (C ≈ 0.054 against the fixed 0.07) helps "
+             "on the coarser grid but not on the finer one.")
     L.append("* The dynamic model from the initial condition does not trip at these resolutions: on the "
              "transitional field the global coefficient of You & Moin's procedure lies between 0.10 and 0.41 in the "
              "first 12 h/u_τ (history.csv `sgs_coefficient`, 32 × 48 × 32; Vreman's fixed c is 0.07), the "
