@@ -17,8 +17,8 @@
 #include <array>
 #include <string>
 
+#include "flow/block.hpp"
 #include "flow/field.hpp"
-#include "flow/grid.hpp"
 
 namespace fast::flow {
 
@@ -35,30 +35,37 @@ struct BoundarySet {
   std::array<FaceBoundary, 6> faces{};
   const FaceBoundary& face(int d, int side) const { return faces[2 * d + side]; }
   bool periodic(int d) const { return faces[2 * d].type == BoundaryType::periodic; }
+  std::array<bool, 3> periodic_axes() const { return {periodic(0), periodic(1), periodic(2)}; }
   bool has_outflow() const;
   static const char* face_name(int f);  // "x_min" ...
 };
 
 // Fill the ghosts of the three velocity components (and set Dirichlet boundary-face values) for
-// the boundary set. Outflow boundary-face normal values are left as they are (advanced by
+// the boundary set: per direction the halo exchange (flow/block.hpp), then the conditions on the
+// domain faces this block touches. Outflow boundary-face normal values are left as they are (advanced by
 // advance_outflow()). Directions are filled x, y, z in turn over the full extent of the others,
 // so edge and corner ghosts are consistent.
-void apply_velocity_boundaries(const Grid& grid, const BoundarySet& bc, VelocityField& u);
+void apply_velocity_boundaries(const Block& block, const BoundarySet& bc, VelocityField& u);
 
 // Ghosts of a cell-centred scalar: periodic images, zero gradient at other faces.
-void fill_scalar_ghosts(const Grid& grid, const BoundarySet& bc, Field& s);
+void fill_scalar_ghosts(const Block& block, const BoundarySet& bc, Field& s);
 
 // Advance the normal velocity on outflow faces by the convective condition over dt (s), from the
 // current values (explicit Euler, called once per stage with the stage's time share).
-void advance_outflow(const Grid& grid, const BoundarySet& bc, VelocityField& u, double dt);
+void advance_outflow(const Block& block, const BoundarySet& bc, VelocityField& u, double dt);
 // The same reading `u` and writing the outflow faces of `u_next` (another field).
-void advance_outflow(const Grid& grid, const BoundarySet& bc, const VelocityField& u, VelocityField& u_next, double dt);
+void advance_outflow(const Block& block, const BoundarySet& bc, const VelocityField& u, VelocityField& u_next, double dt);
 
-// Net volume flux out of the domain through all boundary faces (m^3/s).
-double net_outflow(const Grid& grid, const BoundarySet& bc, const VelocityField& u);
+// Net volume flux out of the domain through all boundary faces (m^3/s), summed over all ranks.
+double net_outflow(const Block& block, const BoundarySet& bc, const VelocityField& u);
 
 // Add a uniform normal velocity to the outflow faces so that the net outflow is zero.
 // Returns the correction applied (m/s, outward).
-double balance_outflow(const Grid& grid, const BoundarySet& bc, VelocityField& u);
+double balance_outflow(const Block& block, const BoundarySet& bc, VelocityField& u);
 
+}  // namespace fast::flow
+
+namespace fast::flow {
+// The block of the whole grid with the periodic directions of the boundary set (one rank).
+inline Block whole_block(const Grid& grid, const BoundarySet& bc) { return Block::whole(grid, bc.periodic_axes()); }
 }  // namespace fast::flow

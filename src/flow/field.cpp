@@ -4,10 +4,10 @@
 
 namespace fast::flow {
 
-Field::Field(const Decomposition& decomp, int ghosts, double value) : decomp_(decomp), g_(ghosts) {
-  const std::ptrdiff_t sx = decomp.local[0] + 2 * g_;
-  const std::ptrdiff_t sy = decomp.local[1] + 2 * g_;
-  const std::ptrdiff_t sz = decomp.local[2] + 2 * g_;
+Field::Field(std::array<int, 3> local, int ghosts, double value) : n_(local), g_(ghosts) {
+  const std::ptrdiff_t sx = local[0] + 2 * g_;
+  const std::ptrdiff_t sy = local[1] + 2 * g_;
+  const std::ptrdiff_t sz = local[2] + 2 * g_;
   data_.assign(static_cast<std::size_t>(sx * sy * sz), value);
   sj_ = sx;
   sk_ = sx * sy;
@@ -18,7 +18,7 @@ Box Field::with_ghosts() const {
   Box b;
   for (int d = 0; d < 3; ++d) {
     b.lo[d] = -g_;
-    b.hi[d] = decomp_.local[d] + g_;
+    b.hi[d] = n_[d] + g_;
   }
   return b;
 }

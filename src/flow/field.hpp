@@ -1,12 +1,12 @@
 #pragma once
-// Fields of the flow solver: cell-ghosted 3-D arrays with a decomposition descriptor.
+// Fields of the flow solver: cell-ghosted 3-D arrays over this rank's block (flow/block.hpp).
 //
-// A Field holds one scalar per index (i, j, k) of this process's block, i = -g..nx-1+g (g ghost
-// layers on each side), stored contiguously with i fastest. What an index means (cell centre or
+// A Field holds one scalar per local index (i, j, k) of this rank's block, i = -g..nx-1+g (g ghost
+// layers on each side), stored contiguously with i fastest; one layout for every field. What an index means (cell centre or
 // face) is the caller's convention (see grid.hpp): pressure and viscosity at cell centres, the
 // velocity component along d at the high-d face of cell (i, j, k).
-// The Decomposition says where the block sits in the global grid, so that MPI decomposition later
-// only changes how ghosts are filled, not the kernels. Memory is allocated once, at construction.
+// Where the block sits in the global grid is the Block's business, not the field's: kernels index
+// locally. Memory is allocated once, at construction.
 
 #include <array>
 #include <cstddef>
@@ -14,15 +14,6 @@
 #include <vector>
 
 namespace fast::flow {
-
-// Where this process's block sits in the global grid (cells). One process today: offset 0,
-// local == global.
-struct Decomposition {
-  std::array<int, 3> global{};  // cells of the whole grid per direction
-  std::array<int, 3> offset{};  // global index of local cell (0, 0, 0)
-  std::array<int, 3> local{};   // cells of this block per direction
-  static Decomposition single(std::array<int, 3> n) { return {n, {0, 0, 0}, n}; }
-};
 
 // Half-open index box [lo, hi) per direction (local indices; may reach into ghosts).
 struct Box {
@@ -54,12 +45,13 @@ struct ConstFieldView {
 class Field {
  public:
   Field() = default;
-  Field(const Decomposition& decomp, int ghosts, double value = 0.0);
+  // local: cells of the block per direction.
+  Field(std::array<int, 3> local, int ghosts, double value = 0.0);
   // Copies re-point the origin into their own storage; moves keep the buffer.
-  Field(const Field& o) : decomp_(o.decomp_), g_(o.g_), data_(o.data_), sj_(o.sj_), sk_(o.sk_) { rebase(o); }
+  Field(const Field& o) : n_(o.n_), g_(o.g_), data_(o.data_), sj_(o.sj_), sk_(o.sk_) { rebase(o); }
   Field& operator=(const Field& o) {
     if (this != &o) {
-      decomp_ = o.decomp_, g_ = o.g_, data_ = o.data_, sj_ = o.sj_, sk_ = o.sk_;
+      n_ = o.n_, g_ = o.g_, data_ = o.data_, sj_ = o.sj_, sk_ = o.sk_;
       rebase(o);
     }
     return *this;
@@ -67,11 +59,10 @@ class Field {
   Field(Field&&) noexcept = default;
   Field& operator=(Field&&) noexcept = default;
 
-  const Decomposition& decomposition() const { return decomp_; }
   int ghosts() const { return g_; }
-  const std::array<int, 3>& n() const { return decomp_.local; }
+  const std::array<int, 3>& n() const { return n_; }
   // The interior box [0, n) and the box including ghosts.
-  Box interior() const { return {{0, 0, 0}, decomp_.local}; }
+  Box interior() const { return {{0, 0, 0}, n_}; }
   Box with_ghosts() const;
 
   FieldView view() { return {origin_, sj_, sk_}; }
@@ -88,7 +79,7 @@ class Field {
 
  private:
   void rebase(const Field& o) { origin_ = o.origin_ ? data_.data() + (o.origin_ - o.data_.data()) : nullptr; }
-  Decomposition decomp_{};
+  std::array<int, 3> n_{};
   int g_ = 0;
   std::vector<double> data_;
   double* origin_ = nullptr;
@@ -99,8 +90,8 @@ class Field {
 struct VelocityField {
   std::array<Field, 3> c;
   VelocityField() = default;
-  VelocityField(const Decomposition& decomp, int ghosts)
-      : c{Field(decomp, ghosts), Field(decomp, ghosts), Field(decomp, ghosts)} {}
+  VelocityField(std::array<int, 3> local, int ghosts)
+      : c{Field(local, ghosts), Field(local, ghosts), Field(local, ghosts)} {}
   Field& operator[](int d) { return c[d]; }
   const Field& operator[](int d) const { return c[d]; }
 };

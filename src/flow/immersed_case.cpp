@@ -137,7 +137,7 @@ ImmersedSetup setup_immersed(const ImmersedCase& c, FlowSolver& solver) {
     for (std::size_t b = 0; b < s.bodies.size(); ++b)
       log::info("body '{}': {} solid cells", s.bodies[b].name, s.mask.solid_cells_per_body[b]);
     if (c.forces.surface_check) {
-      auto hook = std::make_unique<BalancedDirectForcing>(solver, s.bodies, s.mask);
+      auto hook = std::make_unique<BalancedDirectForcing>(solver.grid(), solver.boundaries(), solver.settings().nu, s.bodies, s.mask);
       s.surface_check = hook.get();
       solver.set_forcing(std::move(hook));
     } else {

@@ -8,7 +8,7 @@
 #include "flow/poisson.hpp"
 #include "flow/projection.hpp"
 #include "flow/sgs_models.hpp"
-#include "flow/solver.hpp"
+#include "flow/rk3.hpp"
 
 namespace fast::flow {
 
@@ -290,19 +290,13 @@ std::vector<SurfaceLoad> surface_loads(const Grid& g, const std::vector<Immersed
   return out;
 }
 
-BalancedDirectForcing::BalancedDirectForcing(const FlowSolver& solver, const std::vector<ImmersedBody>& bodies,
-                                             const SolidMask& mask)
-    : solver_(solver), bc_(solver.boundaries()), bodies_(bodies), mask_(mask), nu_(solver.settings().nu),
-      inner_(solver.grid(), bodies, mask) {
-  const Grid& g = solver.grid();
-  std::array<PoissonAxis, 3> axes;
-  for (int d = 0; d < 3; ++d)
-    axes[static_cast<std::size_t>(d)] =
-        PoissonAxis{g.axes[d].widths(), bc_.periodic(d) ? PoissonBoundary::periodic : PoissonBoundary::neumann};
+BalancedDirectForcing::BalancedDirectForcing(const Grid& g, const BoundarySet& bc, double nu,
+                                             const std::vector<ImmersedBody>& bodies, const SolidMask& mask)
+    : bc_(bc), block_(whole_block(g, bc)), bodies_(bodies), mask_(mask), nu_(nu), inner_(g, bodies, mask) {
   PoissonOptions opt;
   if (!parallel_worth(g.cells())) opt.threads = 1;
   opt.planning = PoissonPlanning::estimate;
-  poisson_ = std::make_unique<PoissonSolver>(axes, opt);
+  poisson_ = std::make_unique<PoissonSolver>(make_poisson_axes(g, bc_), opt);
   acc_.resize(bodies.size());
   removed_.assign(bodies.size(), Eigen::Vector3d::Zero());
   residual_.assign(bodies.size(), Eigen::Vector3d::Zero());
@@ -314,7 +308,7 @@ BalancedDirectForcing::~BalancedDirectForcing() = default;
 
 std::vector<Eigen::Vector3d> BalancedDirectForcing::fluxes(const Grid& g, const VelocityField& u, const Field* nuf,
                                                            std::vector<SurfaceLoad>* parts) const {
-  const Field zero(Decomposition::single({g.n(0), g.n(1), g.n(2)}), 1);
+  const Field zero({g.n(0), g.n(1), g.n(2)}, 1);
   auto l = surface_loads(g, bodies_, mask_, u, zero, nu_, SurfaceStress::momentum_balance, nuf);
   std::vector<Eigen::Vector3d> out;
   for (const auto& x : l) out.push_back(x.convective + x.viscous);
@@ -323,11 +317,10 @@ std::vector<Eigen::Vector3d> BalancedDirectForcing::fluxes(const Grid& g, const 
 }
 
 void BalancedDirectForcing::apply(const Grid& g, const ForcingStage& st, VelocityField& u, std::vector<BodyLoad>& loads) {
-  // the solver's low-storage RK3 (flow/solver.cpp)
-  static constexpr double gamma[3] = {8.0 / 15.0, 5.0 / 12.0, 3.0 / 4.0}, zeta[3] = {0.0, -17.0 / 60.0, -5.0 / 12.0};
+  using rk3::gamma, rk3::zeta;
   const int k = st.stage;
-  const double alpha = gamma[k] + zeta[k], dt = st.dt_stage / alpha;
-  const Field* nu_now = solver_.effective_viscosity();  // ν + ν_t of u_{k−1}
+  const double alpha = rk3::alpha(k), dt = st.dt_stage / alpha;
+  const Field* nu_now = st.effective_viscosity;  // ν + ν_t of u_{k−1}
   std::vector<std::array<double, 3>> before;
   for (const auto& l : loads) before.push_back(l.momentum);
   inner_.apply(g, st, u, loads);
@@ -367,11 +360,11 @@ void BalancedDirectForcing::apply(const Grid& g, const ForcingStage& st, Velocit
   if (nu_now) nu_prev_ = *nu_now;
   u_prev_ = u;
   auto work = poisson_->workspace();
-  divergence_to_array(g, u_prev_, 1.0 / (alpha * dt), work);
+  divergence_to_array(block_, u_prev_, 1.0 / (alpha * dt), work);
   poisson_->solve(work);
-  correct_velocity_flat(g, bc_, work, alpha * dt, u_prev_);
-  apply_velocity_boundaries(g, bc_, u_prev_);
-  Field phi(Decomposition::single({g.n(0), g.n(1), g.n(2)}), 1);
+  correct_velocity_flat(block_, work, alpha * dt, u_prev_);
+  apply_velocity_boundaries(block_, bc_, u_prev_);
+  Field phi({g.n(0), g.n(1), g.n(2)}, 1);
   array_to_field(work, phi);
   pressure_prev_ = surface_loads(g, bodies_, mask_, u_prev_, phi, nu_, SurfaceStress::momentum_balance);
   prev_alpha_dt_ = alpha * dt;

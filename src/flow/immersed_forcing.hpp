@@ -107,14 +107,14 @@ std::vector<SurfaceLoad> surface_loads(const Grid& grid, const std::vector<Immer
 // (one extra Poisson solve per stage: the check roughly doubles the pressure cost). After each step
 // (from the second on) breakdown() holds, per body, the pressure, convective and viscous parts
 // (m^4/s² per unit density, CFD axes; the moment is the sum of arm × part, approximate) and
-// residual() the forcing integral minus their sum (round-off). The solver's RK3 coefficients are
-// restated here (flow/solver.cpp); with a body force the push term is not accounted for.
-class FlowSolver;
-
+// residual() the forcing integral minus their sum (round-off). The RK3 coefficients are the
+// solver's (flow/rk3.hpp); with a body force the push term is not accounted for.
 class BalancedDirectForcing : public ForcingHook {
  public:
-  // `solver` supplies ν + ν_t of each stage (FlowSolver::effective_viscosity()); it must outlive this.
-  BalancedDirectForcing(const FlowSolver& solver, const std::vector<ImmersedBody>& bodies, const SolidMask& mask);
+  // The solver's grid, boundary set and molecular viscosity nu (m^2/s); each stage's nu + nu_t
+  // arrives with the stage (ForcingStage::effective_viscosity).
+  BalancedDirectForcing(const Grid& grid, const BoundarySet& bc, double nu, const std::vector<ImmersedBody>& bodies,
+                        const SolidMask& mask);
   ~BalancedDirectForcing() override;
   std::string name() const override { return "direct-forcing+surface-balance"; }
   std::vector<std::string> bodies() const override { return inner_.bodies(); }
@@ -127,8 +127,8 @@ class BalancedDirectForcing : public ForcingHook {
  private:
   std::vector<Eigen::Vector3d> fluxes(const Grid& g, const VelocityField& u, const Field* nuf, std::vector<SurfaceLoad>* parts) const;
 
-  const FlowSolver& solver_;
   BoundarySet bc_;
+  Block block_;
   std::vector<ImmersedBody> bodies_;
   SolidMask mask_;
   double nu_;

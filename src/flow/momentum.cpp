@@ -1,62 +1,17 @@
 #include "flow/momentum.hpp"
 
+#include "flow/launch.hpp"
 #include "flow/momentum_kernels.hpp"
 
 namespace fast::flow {
 
-Box update_box(const Grid& grid, int d, bool periodic_d) {
-  Box b{{0, 0, 0}, {grid.n(0), grid.n(1), grid.n(2)}};
-  if (!periodic_d) b.hi[d] = grid.n(d) - 1;
+Box update_box(const Block& block, int d) {
+  Box b = block.interior();
+  if (block.on_boundary(d, 1)) b.hi[d] = block.n(d) - 1;
   return b;
 }
 
 namespace {
-
-// Fused = false: rhs = R.  Fused = true: u_next = u + dt_gamma R + dt_zeta rhs + push, rhs = R.
-template <int A, bool Variable, bool Fused>
-void rhs_component(const Grid& g, const VelocityField& u, const Box& box, double nu, const Field* nuf, Field& rhs,
-                   const RkStage& rk = {}, Field* u_next = nullptr) {
-  constexpr int B = (A + 1) % 3, C = (A + 2) % 3;
-  const double* ua = u[A].view().p;
-  const double* ub = u[B].view().p;
-  const double* uc = u[C].view().p;
-  const double* nup = nuf ? nuf->view().p : nullptr;
-  double* r = rhs.view().p;
-  double* un = u_next ? u_next->view().p : nullptr;
-  const double dg = rk.dt_gamma, dz = rk.dt_zeta, push = rk.push;
-  const bool use_old = dz != 0.0;
-  const std::ptrdiff_t s[3] = {1, u[0].stride_j(), u[0].stride_k()};
-  const std::ptrdiff_t sa = s[A], sb = s[B], sc = s[C];
-  const double* W[3] = {g.metrics[0].w(), g.metrics[1].w(), g.metrics[2].w()};
-  const double* IW[3] = {g.metrics[0].iw(), g.metrics[1].iw(), g.metrics[2].iw()};
-  const double* IH[3] = {g.metrics[0].ih(), g.metrics[1].ih(), g.metrics[2].ih()};
-  const long long grid_cells = g.cells();
-#pragma omp parallel for collapse(2) schedule(static) if (parallel_worth(grid_cells))
-  for (int k = box.lo[2]; k < box.hi[2]; ++k)
-    for (int j = box.lo[1]; j < box.hi[1]; ++j) {
-      const std::ptrdiff_t row = s[1] * j + s[2] * k;
-#pragma omp simd
-      for (int i = box.lo[0]; i < box.hi[0]; ++i) {
-        const int idx[3] = {i, j, k};
-        const int ia = idx[A], ib = idx[B], ic = idx[C];
-        kernels::MomentumMetrics m{W[A][ia], W[A][ia + 1], IW[A][ia], IW[A][ia + 1], IH[A][ia],
-                                   IW[B][ib], IH[B][ib - 1], IH[B][ib], IW[C][ic], IH[C][ic - 1], IH[C][ic]};
-        const std::ptrdiff_t o = row + i;
-        double v = kernels::convection(ua, ub, uc, o, sa, sb, sc, m);
-        if constexpr (Variable)
-          v += kernels::diffusion_variable(ua, ub, uc, nup, o, sa, sb, sc, m);
-        else
-          v += kernels::diffusion_constant(ua, o, sa, sb, sc, m, nu);
-        if constexpr (Fused) {
-          // (stage 1 has zeta = 0: r_old is not read, so a restart does not depend on it)
-          un[o] = ua[o] + dg * v + push + (use_old ? dz * r[o] : 0.0);
-          r[o] = v;
-        } else {
-          r[o] = v;
-        }
-      }
-    }
-}
 
 // R and the fused update of component A along one row (j, k), i in [i0, i1): a branch-free
 // loop the compiler can vectorise; UseOld = false on the first RK stage (zeta = 0, r_old unread).
@@ -92,67 +47,44 @@ inline void rk_row(const double* const* up, const double* __restrict nup, double
 }
 
 template <bool Variable, bool UseOld>
-void rk_all_stage(const Grid& g, const VelocityField& u, const std::array<Box, 3>& boxes, double nu, const Field* nuf,
+void rk_all_stage(const Block& b, const VelocityField& u, const std::array<Box, 3>& boxes, double nu, const Field* nuf,
                   const std::array<RkStage, 3>& rk, VelocityField& rv, VelocityField& unv) {
   const double* up[3] = {u[0].view().p, u[1].view().p, u[2].view().p};
   const double* nup = nuf ? nuf->view().p : nullptr;
   double* r[3] = {rv[0].view().p, rv[1].view().p, rv[2].view().p};
   double* un[3] = {unv[0].view().p, unv[1].view().p, unv[2].view().p};
   const std::ptrdiff_t s[3] = {1, u[0].stride_j(), u[0].stride_k()};
-  const double* W[3] = {g.metrics[0].w(), g.metrics[1].w(), g.metrics[2].w()};
-  const double* IW[3] = {g.metrics[0].iw(), g.metrics[1].iw(), g.metrics[2].iw()};
-  const double* IH[3] = {g.metrics[0].ih(), g.metrics[1].ih(), g.metrics[2].ih()};
-  const int nx = g.n(0), ny = g.n(1), nz = g.n(2);
+  const double* W[3] = {b.metrics[0].w(), b.metrics[1].w(), b.metrics[2].w()};
+  const double* IW[3] = {b.metrics[0].iw(), b.metrics[1].iw(), b.metrics[2].iw()};
+  const double* IH[3] = {b.metrics[0].ih(), b.metrics[1].ih(), b.metrics[2].ih()};
+  const int nx = b.n(0);
   const int hx = boxes[0].hi[0];  // nx, or nx - 1 when x is bounded
-  const long long grid_cells = g.cells();
-#pragma omp parallel for collapse(2) schedule(static) if (parallel_worth(grid_cells))
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j) {
-      const std::ptrdiff_t row = s[1] * j + s[2] * k;
-      rk_row<0, Variable, UseOld>(up, nup, r[0], un[0], s, W, IW, IH, 0, hx, j, k, row, nu, rk[0]);
-      if (j < boxes[1].hi[1]) rk_row<1, Variable, UseOld>(up, nup, r[1], un[1], s, W, IW, IH, 0, nx, j, k, row, nu, rk[1]);
-      if (k < boxes[2].hi[2]) rk_row<2, Variable, UseOld>(up, nup, r[2], un[2], s, W, IW, IH, 0, nx, j, k, row, nu, rk[2]);
-    }
+  for_each_row(b.interior(), [&](int j, int k, int, int) {
+    const std::ptrdiff_t row = s[1] * j + s[2] * k;
+    rk_row<0, Variable, UseOld>(up, nup, r[0], un[0], s, W, IW, IH, 0, hx, j, k, row, nu, rk[0]);
+    if (j < boxes[1].hi[1]) rk_row<1, Variable, UseOld>(up, nup, r[1], un[1], s, W, IW, IH, 0, nx, j, k, row, nu, rk[1]);
+    if (k < boxes[2].hi[2]) rk_row<2, Variable, UseOld>(up, nup, r[2], un[2], s, W, IW, IH, 0, nx, j, k, row, nu, rk[2]);
+  });
 }
 
 template <bool Variable>
-void rk_all(const Grid& g, const VelocityField& u, const std::array<Box, 3>& boxes, double nu, const Field* nuf,
+void rk_all(const Block& b, const VelocityField& u, const std::array<Box, 3>& boxes, double nu, const Field* nuf,
             const std::array<RkStage, 3>& rk, VelocityField& rv, VelocityField& unv) {
   if (rk[0].dt_zeta != 0.0)
-    rk_all_stage<Variable, true>(g, u, boxes, nu, nuf, rk, rv, unv);
+    rk_all_stage<Variable, true>(b, u, boxes, nu, nuf, rk, rv, unv);
   else
-    rk_all_stage<Variable, false>(g, u, boxes, nu, nuf, rk, rv, unv);
+    rk_all_stage<Variable, false>(b, u, boxes, nu, nuf, rk, rv, unv);
 }
 
 }  // namespace
 
-void momentum_rk_update_all(const Grid& grid, const VelocityField& u, const std::array<Box, 3>& boxes, double nu,
+void momentum_rk_update_all(const Block& block, const VelocityField& u, const std::array<Box, 3>& boxes, double nu,
                             const Field* nu_field, const std::array<RkStage, 3>& rk, VelocityField& r_old,
                             VelocityField& u_next) {
   if (nu_field)
-    rk_all<true>(grid, u, boxes, nu, nu_field, rk, r_old, u_next);
+    rk_all<true>(block, u, boxes, nu, nu_field, rk, r_old, u_next);
   else
-    rk_all<false>(grid, u, boxes, nu, nu_field, rk, r_old, u_next);
-}
-
-void momentum_rhs(const Grid& grid, const VelocityField& u, int d, const Box& box, double nu, const Field* nu_field,
-                  Field& rhs) {
-  const bool var = nu_field != nullptr;
-  switch (d) {
-    case 0: var ? rhs_component<0, true, false>(grid, u, box, nu, nu_field, rhs) : rhs_component<0, false, false>(grid, u, box, nu, nu_field, rhs); break;
-    case 1: var ? rhs_component<1, true, false>(grid, u, box, nu, nu_field, rhs) : rhs_component<1, false, false>(grid, u, box, nu, nu_field, rhs); break;
-    default: var ? rhs_component<2, true, false>(grid, u, box, nu, nu_field, rhs) : rhs_component<2, false, false>(grid, u, box, nu, nu_field, rhs); break;
-  }
-}
-
-void momentum_rk_update(const Grid& grid, const VelocityField& u, int d, const Box& box, double nu,
-                        const Field* nu_field, const RkStage& rk, Field& r_old, Field& u_next) {
-  const bool var = nu_field != nullptr;
-  switch (d) {
-    case 0: var ? rhs_component<0, true, true>(grid, u, box, nu, nu_field, r_old, rk, &u_next) : rhs_component<0, false, true>(grid, u, box, nu, nu_field, r_old, rk, &u_next); break;
-    case 1: var ? rhs_component<1, true, true>(grid, u, box, nu, nu_field, r_old, rk, &u_next) : rhs_component<1, false, true>(grid, u, box, nu, nu_field, r_old, rk, &u_next); break;
-    default: var ? rhs_component<2, true, true>(grid, u, box, nu, nu_field, r_old, rk, &u_next) : rhs_component<2, false, true>(grid, u, box, nu, nu_field, r_old, rk, &u_next); break;
-  }
+    rk_all<false>(block, u, boxes, nu, nu_field, rk, r_old, u_next);
 }
 
 }  // namespace fast::flow

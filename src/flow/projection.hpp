@@ -7,15 +7,20 @@
 #include "flow/boundary.hpp"
 #include "flow/field.hpp"
 #include "flow/grid.hpp"
+#include "flow/poisson.hpp"
 
 namespace fast::flow {
 
+// The Poisson problem of the grid: each direction's cell widths, periodic or Neumann as the
+// boundary set says (the one place the solver and the forcing's surface check build it).
+std::array<PoissonAxis, 3> make_poisson_axes(const Grid& grid, const BoundarySet& bc);
+
 // out[i + nx (j + ny k)] = scale * div(u) at cell (i, j, k) (1/s times scale). Velocity ghosts and
 // boundary faces must be valid.
-void divergence_to_array(const Grid& grid, const VelocityField& u, double scale, std::span<double> out);
+void divergence_to_array(const Block& block, const VelocityField& u, double scale, std::span<double> out);
 
 // Largest |div u| over the cells (1/s).
-double max_divergence(const Grid& grid, const VelocityField& u);
+double max_divergence(const Block& block, const VelocityField& u);  // over all ranks
 
 // Copy a flat cell array (layout of divergence_to_array) into the interior of a field.
 void array_to_field(std::span<const double> in, Field& f);
@@ -24,11 +29,11 @@ void weighted_array_to_field(std::span<const double> in, double weight, bool acc
 
 // u_d -= scale * G_d(phi) on the faces each component advances (update_box), for d = x, y, z.
 // phi's ghosts must be valid (periodic images).
-void correct_velocity(const Grid& grid, const BoundarySet& bc, const Field& phi, double scale, VelocityField& u);
+void correct_velocity(const Block& block, const Field& phi, double scale, VelocityField& u);
 
 // The same from phi as a flat cell array (layout of divergence_to_array), wrapping periodic
 // directions: no copy into a ghosted field needed.
-void correct_velocity_flat(const Grid& grid, const BoundarySet& bc, std::span<const double> phi, double scale,
+void correct_velocity_flat(const Block& block, std::span<const double> phi, double scale,
                            VelocityField& u);
 
 }  // namespace fast::flow

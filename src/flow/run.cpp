@@ -142,6 +142,146 @@ nlohmann::json grid_json(const Grid& g) {
   return j;
 }
 
+// The bodies as surfaces in the same frame as the fields, for ParaView.
+void write_bodies_vtp(const ImmersedSetup& imm, const fs::path& path) {
+  mesh::TriangleMesh<frame::Cfd> all;
+  for (const auto& b : imm.bodies) {
+    mesh::TriangleMesh<frame::Cfd> m = b.surface;
+    m.tag_names = {b.name};
+    m.tags.assign(m.triangles.size(), 0);
+    all.append(m);
+  }
+  write_vtp(path, all);
+}
+
+// The output tables of the case; on a restart they keep the rows up to the checkpoint.
+Outputs open_outputs(const FlowCase& c, const ImmersedSetup& imm, const FieldStatistics& statistics,
+                     const std::optional<ForceReference>& reference, const fs::path& dir, const FlowState* resumed) {
+  fs::create_directories(dir / "probes");
+  if (c.output.vtk) fs::create_directories(dir / "fields");
+  Outputs out;
+  out.dir = dir;
+  out.statistics = statistics.enabled() ? &statistics : nullptr;
+  out.density = c.density;
+  out.history = Table{dir / "history.csv", history_columns, {}};
+  for (const auto& p : c.probes) out.probes.push_back(Table{dir / "probes" / (p.name + ".csv"), probe_columns, {}});
+  if (!imm.bodies.empty()) {
+    out.forces = Table{dir / "forces.csv", forces_columns(imm.bodies, reference.has_value()), {}};
+    if (imm.surface_check) {
+      // t, then per body <name>_F{x,y,z}_{pressure,convective,viscous} and <name>_F{x,y,z}_residual, N
+      std::vector<std::string> cols{"t"};
+      for (const auto& b : imm.bodies)
+        for (const char* part : {"pressure", "convective", "viscous", "residual"})
+          for (const char* axis : {"x", "y", "z"}) cols.push_back(fmt::format("{}_F{}_{}", b.name, axis, part));
+      out.forces_surface = Table{dir / "forces_surface.csv", cols, {}};
+    }
+    if (c.output.vtk) write_bodies_vtp(imm, dir / "fields" / "bodies.vtp");
+  }
+  if (!resumed) {
+    out.pvd = std::make_unique<PvdSeries>(dir / "fields.pvd");
+    return out;
+  }
+  out.history.resume(resumed->step);
+  for (auto& p : out.probes) p.resume(resumed->step);
+  if (out.forces_surface) out.forces_surface->resume_time(resumed->time);
+  if (out.forces) {
+    out.forces->resume_time(resumed->time);
+    // the coefficient columns of the resumed rows follow the current reference
+    for (auto& row : out.forces->rows)
+      if (reference) append_coefficients(row, imm.bodies.size() + 1, *reference);
+      else row.resize(std::min(row.size(), 1 + 6 * (imm.bodies.size() + 1)));
+  }
+  out.pvd = std::make_unique<PvdSeries>(PvdSeries::resume(dir / "fields.pvd", resumed->time));
+  return out;
+}
+
+// Δt of the next step: fixed, or adaptive from the limits of the current velocity.
+double choose_dt(const FlowCase& c, const FlowState& st, const StepLimits& lim, bool impulsive_start) {
+  const double t_end = c.time.end, eps = 1e-12 * t_end;
+  double dt = c.solver.dt ? *c.solver.dt : std::min(lim.dt(), c.solver.dt_max);
+  // an impulsive start past bodies: the first projection turns the initial field into a flow around
+  // them, about twice as fast next to them as the Δt of the initial field assumed; the first step
+  // is taken at half that Δt
+  if (!c.solver.dt && impulsive_start) dt *= 0.5;
+  if (st.time + dt > t_end - eps) return t_end - st.time;
+  // adaptive steps: the last two share the remainder rather than leave a sliver for the last one
+  // (a step far shorter than the one before puts a spike into the forcing force, forces.csv)
+  if (!c.solver.dt && st.time + 2 * dt > t_end - eps) return 0.5 * (t_end - st.time);
+  return dt;
+}
+
+// Why the flow is taken to have blown up (a non-finite field or a Courant number beyond the
+// limit), or nothing.
+std::optional<std::string> blow_up(const FlowCase& c, double cfl, double kinetic_energy) {
+  if (!std::isfinite(kinetic_energy) || !std::isfinite(cfl)) return std::string("non-finite velocity");
+  if (cfl > c.time.cfl_limit) return fmt::format("Courant number {:.3g} beyond time.cfl_limit = {}", cfl, c.time.cfl_limit);
+  return std::nullopt;
+}
+
+// The rows a finished step adds to the tables (history on the case's step grid, loads, surface
+// split, probes), and its contribution to the running statistics.
+void record_step(const FlowCase& c, const FlowSolver& solver, const ImmersedSetup& imm,
+                 const std::optional<ForceReference>& reference, FieldStatistics& statistics, double dt,
+                 const StepLimits& lim_step, double cfl, double ke, double wall_s, Outputs& out) {
+  const auto& st = solver.state();
+  const double eps = 1e-12 * c.time.end;
+  // rows on multiples of history_every (the same steps whether or not the run was restarted)
+  if (st.step % c.output.history_every == 0 || st.time >= c.time.end - eps)
+    out.history.rows.push_back({static_cast<double>(st.step), st.time, dt, cfl, ke, solver.max_divergence(),
+                                solver.max_speed(), lim_step.convective, lim_step.viscous, wall_s,
+                                solver.eddy_viscosity_coefficient()});
+  if (out.forces_surface && imm.surface_check->ready()) {
+    std::vector<double> row{st.time};
+    for (std::size_t b = 0; b < imm.bodies.size(); ++b) {
+      const SurfaceLoad& l = imm.surface_check->breakdown()[b];
+      for (const Eigen::Vector3d& v : {l.pressure, l.convective, l.viscous, imm.surface_check->residual()[b]})
+        for (int a = 0; a < 3; ++a) row.push_back(c.density * v[a]);
+    }
+    out.forces_surface->rows.push_back(std::move(row));
+  }
+  if (out.forces)
+    out.forces->rows.push_back(
+        forces_row(st.time, imm.bodies, solver.last_loads(), c.density, reference ? &*reference : nullptr));
+  statistics.after_step(solver);
+  if (c.output.probe_every > 0 && st.step % c.output.probe_every == 0) sample_probes(c, solver, out);
+}
+
+// summary.json of the run (layout in docs/flow.md).
+nlohmann::json summary_json(const FlowCase& c, const FlowSolver& solver, const RunResult& result, const Outputs& out,
+                            const std::optional<ForceReference>& reference, const std::string& failure) {
+  const auto& tm = solver.timings();
+  nlohmann::json j;
+  j["case"] = c.name;
+  j["status"] = result.status;
+  j["cells"] = c.grid.cells();
+  j["steps"] = result.steps;
+  j["final_step"] = result.final_step;
+  j["t_s"] = result.time;
+  j["wall_s"] = result.wall_s;
+  j["ns_per_cell_step"] = result.ns_per_cell_step;
+  j["peak_rss_bytes"] = peak_rss_bytes();
+  j["solver_bytes_per_cell"] = static_cast<double>(solver.bytes_allocated()) / static_cast<double>(c.grid.cells());
+  j["threads"] = omp_get_max_threads();
+  j["ranks"] = solver.block().reducer.ranks();
+  j["pressure_method"] = solver.pressure_method();
+  j["time_split_s"] = {{"momentum", tm.momentum_s}, {"subgrid", tm.subgrid_s}, {"pressure", tm.pressure_s}, {"other", tm.other_s}};
+  j["kinetic_energy"] = solver.kinetic_energy();
+  j["max_divergence"] = solver.max_divergence();
+  j["grid"] = grid_json(c.grid);
+  // statistics of the whole force history (a restart's resumed rows included), docs/flow.md
+  if (out.forces) {
+    try {
+      j["forces"] = force_statistics(out.forces->columns, out.forces->rows, reference ? &*reference : nullptr,
+                                     c.immersed.forces.average_from_s);
+    } catch (const Error& e) {  // e.g. a given start that leaves too few samples: the run itself stands
+      log::warn("force statistics: {}", e.what());
+      j["forces"] = {{"samples", out.forces->rows.size()}, {"error", e.what()}};
+    }
+  }
+  if (!failure.empty()) j["error"] = failure;
+  return j;
+}
+
 }  // namespace
 
 RunResult run_flow_case(const RunOptions& opt) {
@@ -158,9 +298,8 @@ RunResult run_flow_case(const RunOptions& opt) {
                                   .detail = "no checkpoint to restart from in the output folder"});
   log::info("{}", grid_report(c.grid).text());
 
-  // 2. the solver (allocates every work array once) and its initial state
+  // 2. the solver (allocates every work array once), bodies and subgrid model, the initial state
   FlowSolver solver(c.grid, c.boundaries, c.solver);
-  // bodies (meshes read and checked, masks built, direct forcing attached) and the subgrid model
   ImmersedSetup imm = setup_immersed(c.immersed, solver);
   FieldStatistics statistics(c.statistics, c.grid);  // time averages ([statistics])
   if (opt.restart) {
@@ -174,76 +313,29 @@ RunResult run_flow_case(const RunOptions& opt) {
   log::info("pressure solver: {}", solver.pressure_method());
 
   // 3. outputs
-  fs::create_directories(dir / "probes");
-  if (c.output.vtk) fs::create_directories(dir / "fields");
   cfg.write_resolved(dir / "case.resolved.toml");
-  Outputs out;
-  out.dir = dir;
-  out.statistics = statistics.enabled() ? &statistics : nullptr;
-  out.density = c.density;
-  out.history = Table{dir / "history.csv", history_columns, {}};
-  for (const auto& p : c.probes) out.probes.push_back(Table{dir / "probes" / (p.name + ".csv"), probe_columns, {}});
-  if (!imm.bodies.empty()) {
-    out.forces = Table{dir / "forces.csv", forces_columns(imm.bodies, force_reference.has_value()), {}};
-    if (imm.surface_check) {
-      // t, then per body <name>_F{x,y,z}_{pressure,convective,viscous} and <name>_F{x,y,z}_residual, N
-      std::vector<std::string> cols{"t"};
-      for (const auto& b : imm.bodies)
-        for (const char* part : {"pressure", "convective", "viscous", "residual"})
-          for (const char* axis : {"x", "y", "z"}) cols.push_back(fmt::format("{}_F{}_{}", b.name, axis, part));
-      out.forces_surface = Table{dir / "forces_surface.csv", cols, {}};
-    }
-    // the bodies as surfaces in the same frame as the fields, for ParaView
-    if (c.output.vtk) {
-      mesh::TriangleMesh<frame::Cfd> all;
-      for (const auto& b : imm.bodies) {
-        mesh::TriangleMesh<frame::Cfd> m = b.surface;
-        m.tag_names = {b.name};
-        m.tags.assign(m.triangles.size(), 0);
-        all.append(m);
-      }
-      write_vtp(dir / "fields" / "bodies.vtp", all);
-    }
-  }
-  const std::int64_t start_step = solver.state().step;
-  if (opt.restart) {
-    out.history.resume(start_step);
-    for (auto& p : out.probes) p.resume(start_step);
-    if (out.forces_surface) out.forces_surface->resume_time(solver.state().time);
-    if (out.forces) {
-      out.forces->resume_time(solver.state().time);
-      // the coefficient columns of the resumed rows follow the current reference
-      for (auto& row : out.forces->rows)
-        if (force_reference) append_coefficients(row, imm.bodies.size() + 1, *force_reference);
-        else row.resize(std::min(row.size(), 1 + 6 * (imm.bodies.size() + 1)));
-    }
-    out.pvd = std::make_unique<PvdSeries>(PvdSeries::resume(dir / "fields.pvd", solver.state().time));
-  } else {
-    out.pvd = std::make_unique<PvdSeries>(dir / "fields.pvd");
-  }
-
-  install_stop_handlers();
-  const auto t0 = clock_type::now();
-  auto wall = [&] { return std::chrono::duration<double>(clock_type::now() - t0).count(); };
-  double last_checkpoint_wall = 0.0, last_table_wall = 0.0;
-  double next_vtk = c.output.vtk_interval > 0 ? (std::floor(solver.state().time / c.output.vtk_interval + 1e-9) + 1) * c.output.vtk_interval : 1e300;
-  std::int64_t last_checkpoint_step = start_step;
-  const double t_end = c.time.end;
-  const double eps = 1e-12 * t_end;
+  Outputs out = open_outputs(c, imm, statistics, force_reference, dir, opt.restart ? &solver.state() : nullptr);
+  auto& st = solver.state();
+  const std::int64_t start_step = st.step;
   if (!opt.restart) {
     if (!c.probes.empty()) sample_probes(c, solver, out);
     if (c.output.vtk && c.output.vtk_interval > 0) write_fields(c, solver, imm, out);
   }
 
+  // 4. the time loop: Δt, step, blow-up check, outputs
+  install_stop_handlers();
+  const auto t0 = clock_type::now();
+  auto wall = [&] { return std::chrono::duration<double>(clock_type::now() - t0).count(); };
+  double last_checkpoint_wall = 0.0, last_table_wall = 0.0;
+  double next_vtk = c.output.vtk_interval > 0 ? (std::floor(st.time / c.output.vtk_interval + 1e-9) + 1) * c.output.vtk_interval : 1e300;
+  std::int64_t last_checkpoint_step = start_step;
+  const double t_end = c.time.end, eps = 1e-12 * t_end;
   std::unique_ptr<Progress> progress;
   if (opt.progress) progress = std::make_unique<Progress>(c.name, 1000, "permille of t_end");
   RunResult result;
   result.output_dir = dir;
   result.status = "completed";
   std::string failure;
-
-  // 4. the time loop
-  auto& st = solver.state();
   StepLimits lim = solver.limits();  // of the current velocity; recomputed once after each step
   while (st.time < t_end - eps) {
     if (c.time.max_steps > 0 && st.step >= c.time.max_steps) break;
@@ -252,48 +344,18 @@ RunResult run_flow_case(const RunOptions& opt) {
       break;
     }
     const StepLimits lim_step = lim;
-    double dt = c.solver.dt ? *c.solver.dt : std::min(lim_step.dt(), c.solver.dt_max);
-    // an impulsive start past bodies: the first projection turns the initial field into a flow around
-    // them, about twice as fast next to them as the Δt of the initial field assumed (Courant 1.52 at
-    // a target of 0.75 on the sphere and cylinder cases); the first step is taken at half that Δt
-    if (!c.solver.dt && !opt.restart && st.step == start_step && !imm.bodies.empty()) dt *= 0.5;
-    if (st.time + dt > t_end - eps) dt = t_end - st.time;
-    // adaptive steps: the last two share the remainder rather than leave a sliver for the last one
-    // (a step far shorter than the one before puts a spike into the forcing force, forces.csv)
-    else if (!c.solver.dt && st.time + 2 * dt > t_end - eps) dt = 0.5 * (t_end - st.time);
+    const double dt = choose_dt(c, st, lim_step, !opt.restart && st.step == start_step && !imm.bodies.empty());
     solver.step(dt);
-
-    // blow-up: a non-finite field or a Courant number beyond the limit
     lim = solver.limits();
     const double cfl = lim.convective >= 1e30 ? 0.0 : dt * c.solver.cfl / lim.convective;
     const double ke = solver.kinetic_energy();
-    if (!std::isfinite(ke) || !std::isfinite(cfl) || cfl > c.time.cfl_limit) {
+    if (const auto why = blow_up(c, cfl, ke)) {
       failure = fmt::format("flow blew up at step {} (t = {:.6g} s): {}; the last good checkpoint ({}, step {}) is kept",
-                            st.step, st.time,
-                            std::isfinite(ke) && std::isfinite(cfl)
-                                ? fmt::format("Courant number {:.3g} beyond time.cfl_limit = {}", cfl, c.time.cfl_limit)
-                                : std::string("non-finite velocity"),
-                            checkpoint.string(), last_checkpoint_step);
+                            st.step, st.time, *why, checkpoint.string(), last_checkpoint_step);
       result.status = "blow-up";
       break;
     }
-    if ((st.step - start_step) % c.output.history_every == 0 || st.time >= t_end - eps)
-      out.history.rows.push_back({static_cast<double>(st.step), st.time, dt, cfl, ke, solver.max_divergence(),
-                                  solver.max_speed(), lim_step.convective, lim_step.viscous, wall(),
-                                  solver.eddy_viscosity_coefficient()});
-    if (out.forces_surface && imm.surface_check->ready()) {
-      std::vector<double> row{st.time};
-      for (std::size_t b = 0; b < imm.bodies.size(); ++b) {
-        const SurfaceLoad& l = imm.surface_check->breakdown()[b];
-        for (const Eigen::Vector3d& v : {l.pressure, l.convective, l.viscous, imm.surface_check->residual()[b]})
-          for (int a = 0; a < 3; ++a) row.push_back(c.density * v[a]);
-      }
-      out.forces_surface->rows.push_back(std::move(row));
-    }
-    if (out.forces) out.forces->rows.push_back(forces_row(st.time, imm.bodies, solver.last_loads(), c.density,
-                                                            force_reference ? &*force_reference : nullptr));
-    statistics.after_step(solver);
-    if (c.output.probe_every > 0 && st.step % c.output.probe_every == 0) sample_probes(c, solver, out);
+    record_step(c, solver, imm, force_reference, statistics, dt, lim_step, cfl, ke, wall(), out);
     if (c.output.vtk && st.time >= next_vtk - eps) {
       write_fields(c, solver, imm, out);
       while (next_vtk <= st.time + eps) next_vtk += c.output.vtk_interval;
@@ -315,10 +377,12 @@ RunResult run_flow_case(const RunOptions& opt) {
   }
   if (progress) progress->finish();
 
-  // 5. final outputs (a blow-up keeps the last good checkpoint and writes no fields)
-  const double wall_s = wall();
-  if (result.status != "blow-up") {
-    write_checkpoint(checkpoint, solver, &statistics);
+  // 5. final outputs: a blow-up keeps the last good checkpoint and writes no fields; a run stopped
+  //    before t_end (interrupt, time.max_steps) writes its checkpoint but no extra samples, so that
+  //    the resumed run's outputs are an uninterrupted run's, row for row
+  result.wall_s = wall();
+  if (result.status != "blow-up") write_checkpoint(checkpoint, solver, &statistics);
+  if (st.time >= t_end - eps) {
     if (!c.probes.empty() && (out.probes.empty() || out.probes[0].rows.empty() ||
                               out.probes[0].rows.back()[0] != static_cast<double>(st.step)))
       sample_probes(c, solver, out);
@@ -328,43 +392,11 @@ RunResult run_flow_case(const RunOptions& opt) {
   result.steps = st.step - start_step;
   result.final_step = st.step;
   result.time = st.time;
-  result.wall_s = wall_s;
-  const double cells = static_cast<double>(c.grid.cells());
-  result.ns_per_cell_step = result.steps > 0 ? 1e9 * wall_s / (cells * result.steps) : 0.0;
-
-  const auto& tm = solver.timings();
-  nlohmann::json j;
-  j["case"] = c.name;
-  j["status"] = result.status;
-  j["cells"] = c.grid.cells();
-  j["steps"] = result.steps;
-  j["final_step"] = st.step;
-  j["t_s"] = st.time;
-  j["wall_s"] = wall_s;
-  j["ns_per_cell_step"] = result.ns_per_cell_step;
-  j["peak_rss_bytes"] = peak_rss_bytes();
-  j["solver_bytes_per_cell"] = static_cast<double>(solver.bytes_allocated()) / cells;
-  j["threads"] = omp_get_max_threads();
-  j["pressure_method"] = solver.pressure_method();
-  j["time_split_s"] = {{"momentum", tm.momentum_s}, {"subgrid", tm.subgrid_s}, {"pressure", tm.pressure_s}, {"other", tm.other_s}};
-  j["kinetic_energy"] = solver.kinetic_energy();
-  j["max_divergence"] = solver.max_divergence();
-  j["grid"] = grid_json(c.grid);
-  // statistics of the whole force history (a restart's resumed rows included), docs/flow.md
-  if (out.forces) {
-    try {
-      j["forces"] = force_statistics(out.forces->columns, out.forces->rows, force_reference ? &*force_reference : nullptr,
-                                     c.immersed.forces.average_from_s);
-    } catch (const Error& e) {  // e.g. a given start that leaves too few samples: the run itself stands
-      log::warn("force statistics: {}", e.what());
-      j["forces"] = {{"samples", out.forces->rows.size()}, {"error", e.what()}};
-    }
-  }
-  if (!failure.empty()) j["error"] = failure;
-  write_file_atomic(dir / "summary.json", j.dump(2) + "\n");
+  result.ns_per_cell_step = result.steps > 0 ? 1e9 * result.wall_s / (static_cast<double>(c.grid.cells()) * result.steps) : 0.0;
+  write_file_atomic(dir / "summary.json", summary_json(c, solver, result, out, force_reference, failure).dump(2) + "\n");
   if (!failure.empty()) throw RuntimeError(failure);
   log::info("{}: {} steps to t = {:.6g} s in {:.2f} s ({:.1f} ns/cell/step); outputs in {}", result.status,
-            result.steps, st.time, wall_s, result.ns_per_cell_step, dir.string());
+            result.steps, st.time, result.wall_s, result.ns_per_cell_step, dir.string());
   return result;
 }
 

@@ -6,43 +6,34 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "flow/launch.hpp"
 #include "flow/momentum.hpp"
 #include "flow/projection.hpp"
+#include "flow/rk3.hpp"
 
 namespace fast::flow {
 
 namespace {
-
-// Low-storage RK3 coefficients (Spalart, Moser & Rogers 1991; Wray 1990).
-constexpr double rk_gamma[3] = {8.0 / 15.0, 5.0 / 12.0, 3.0 / 4.0};
-constexpr double rk_zeta[3] = {0.0, -17.0 / 60.0, -5.0 / 12.0};
 
 using clock_type = std::chrono::steady_clock;
 double seconds_since(clock_type::time_point t0) {
   return std::chrono::duration<double>(clock_type::now() - t0).count();
 }
 
-std::array<PoissonAxis, 3> poisson_axes(const Grid& g, const BoundarySet& bc) {
-  std::array<PoissonAxis, 3> a;
-  for (int d = 0; d < 3; ++d)
-    a[d] = PoissonAxis{g.axes[d].widths(), bc.periodic(d) ? PoissonBoundary::periodic : PoissonBoundary::neumann};
-  return a;
-}
-
 }  // namespace
 
 FlowSolver::FlowSolver(Grid grid, BoundarySet bc, SolverSettings settings)
     : grid_(std::move(grid)), bc_(bc), settings_(settings),
-      decomp_(Decomposition::single({grid_.n(0), grid_.n(1), grid_.n(2)})) {
+      block_(whole_block(grid_, bc_)) {
   constexpr int ghosts = 1;
-  state_.u = VelocityField(decomp_, ghosts);
-  state_.p = Field(decomp_, ghosts);
-  rhs_ = VelocityField(decomp_, ghosts);
-  u_next_ = VelocityField(decomp_, ghosts);
+  state_.u = VelocityField(block_.local, ghosts);
+  state_.p = Field(block_.local, ghosts);
+  rhs_ = VelocityField(block_.local, ghosts);
+  u_next_ = VelocityField(block_.local, ghosts);
   PoissonOptions opt;
   if (!parallel_worth(grid_.cells())) opt.threads = 1;  // small grids: threads cost more than they give
   opt.planning = settings_.deterministic_pressure ? PoissonPlanning::estimate : PoissonPlanning::measure;
-  poisson_ = std::make_unique<PoissonSolver>(poisson_axes(grid_, bc_), opt);
+  poisson_ = std::make_unique<PoissonSolver>(make_poisson_axes(grid_, bc_), opt);
 }
 
 FlowSolver::~FlowSolver() = default;
@@ -50,8 +41,8 @@ FlowSolver::~FlowSolver() = default;
 void FlowSolver::set_eddy_viscosity(std::unique_ptr<EddyViscosityModel> model) {
   nu_model_ = std::move(model);
   if (nu_model_) {
-    nu_eff_ = Field(decomp_, 1, settings_.nu);
-    nu_t_ = Field(decomp_, 1, 0.0);
+    nu_eff_ = Field(block_.local, 1, settings_.nu);
+    nu_t_ = Field(block_.local, 1, 0.0);
   }
 }
 
@@ -64,30 +55,25 @@ void FlowSolver::set_forcing(std::unique_ptr<ForcingHook> hook) {
 
 void FlowSolver::fill_viscosity() {
   nu_model_->compute(grid_, state_.u, nu_t_);
-  const auto n = decomp_.local;
   const double nu = settings_.nu;
   auto e = nu_eff_.view();
   auto t = nu_t_.view();
-  const long long grid_cells = grid_.cells();
-#pragma omp parallel for collapse(2) schedule(static) if (parallel_worth(grid_cells))
-  for (int k = 0; k < n[2]; ++k)
-    for (int j = 0; j < n[1]; ++j)
-      for (int i = 0; i < n[0]; ++i) e(i, j, k) = nu + t(i, j, k);
-  fill_scalar_ghosts(grid_, bc_, nu_eff_);
+  for_each(block_.interior(), [&](int i, int j, int k) { e(i, j, k) = nu + t(i, j, k); });
+  fill_scalar_ghosts(block_, bc_, nu_eff_);
 }
 
 void FlowSolver::project_initial() {
-  apply_velocity_boundaries(grid_, bc_, state_.u);
-  balance_outflow(grid_, bc_, state_.u);
-  apply_velocity_boundaries(grid_, bc_, state_.u);
+  apply_velocity_boundaries(block_, bc_, state_.u);
+  balance_outflow(block_, bc_, state_.u);
+  apply_velocity_boundaries(block_, bc_, state_.u);
   auto work = poisson_->workspace();
-  divergence_to_array(grid_, state_.u, 1.0, work);
+  divergence_to_array(block_, state_.u, 1.0, work);
   poisson_->solve(work);
-  Field phi(decomp_, 1);
+  Field phi(block_.local, 1);
   array_to_field(work, phi);
-  fill_scalar_ghosts(grid_, bc_, phi);
-  correct_velocity(grid_, bc_, phi, 1.0, state_.u);
-  apply_velocity_boundaries(grid_, bc_, state_.u);
+  fill_scalar_ghosts(block_, bc_, phi);
+  correct_velocity(block_, phi, 1.0, state_.u);
+  apply_velocity_boundaries(block_, bc_, state_.u);
 }
 
 void FlowSolver::stage(int k, double dt) {
@@ -103,38 +89,39 @@ void FlowSolver::stage(int k, double dt) {
     t0 = clock_type::now();
   }
   const Field* nuf = nu_model_ ? &nu_eff_ : nullptr;
-  const double alpha = rk_gamma[k] + rk_zeta[k];
-  advance_outflow(grid_, bc_, u, u_next_, alpha * dt);
+  const double alpha = rk3::alpha(k);
+  advance_outflow(block_, bc_, u, u_next_, alpha * dt);
   std::array<Box, 3> boxes;
   std::array<RkStage, 3> rk;
   for (int d = 0; d < 3; ++d) {
-    boxes[d] = update_box(grid_, d, bc_.periodic(d));
-    rk[d] = RkStage{dt * rk_gamma[k], dt * rk_zeta[k], alpha * dt * settings_.body_force[d]};
+    boxes[d] = update_box(block_, d);
+    rk[d] = RkStage{dt * rk3::gamma[k], dt * rk3::zeta[k], alpha * dt * settings_.body_force[d]};
   }
-  momentum_rk_update_all(grid_, u, boxes, settings_.nu, nuf, rk, rhs_, u_next_);
+  momentum_rk_update_all(block_, u, boxes, settings_.nu, nuf, rk, rhs_, u_next_);
   for (int d = 0; d < 3; ++d) std::swap(u[d], u_next_[d]);
   timings_.momentum_s += seconds_since(t0);
   t0 = clock_type::now();
   // boundary faces of the swapped-in field: Dirichlet values first (they enter the flux balance)
-  apply_velocity_boundaries(grid_, bc_, u);
-  balance_outflow(grid_, bc_, u);
+  apply_velocity_boundaries(block_, bc_, u);
+  balance_outflow(block_, bc_, u);
 
   // 4. direct forcing of the predicted velocity (hook b)
-  if (forcing_) {
-    const double t_stage = state_.time + dt * (k == 0 ? rk_gamma[0] : k == 1 ? rk_gamma[0] + rk_gamma[1] + rk_zeta[1] : 1.0);
-    forcing_->apply(grid_, ForcingStage{.stage = k, .time = t_stage, .dt_stage = alpha * dt}, u, loads_);
-  }
-  apply_velocity_boundaries(grid_, bc_, u);
+  if (forcing_)
+    forcing_->apply(grid_,
+                    ForcingStage{.stage = k, .time = state_.time + dt * rk3::stage_end(k), .dt_stage = alpha * dt,
+                                 .effective_viscosity = nuf},
+                    u, loads_);
+  apply_velocity_boundaries(block_, bc_, u);
 
   // 5. projection: L phi = div u* / (alpha dt), u = u* - alpha dt G phi, p = phi
   auto work = poisson_->workspace();
-  divergence_to_array(grid_, u, 1.0 / (alpha * dt), work);
+  divergence_to_array(block_, u, 1.0 / (alpha * dt), work);
   timings_.other_s += seconds_since(t0);
   t0 = clock_type::now();
   poisson_->solve(work);
   timings_.pressure_s += seconds_since(t0);
   t0 = clock_type::now();
-  correct_velocity_flat(grid_, bc_, work, alpha * dt, u);
+  correct_velocity_flat(block_, work, alpha * dt, u);
   // the pressure of the step, p = Σ_k α_k φ_k (Σ α_k = 1): the pressure whose gradient the three
   // projections applied over the step, α_k dt each. The stage pressures differ by O(1), independent
   // of dt, next to immersed bodies (each projection also absorbs the previous stage's correction of
@@ -142,8 +129,8 @@ void FlowSolver::stage(int k, double dt) {
   // pressure: its drag on a sphere is 4.5 % below the forcing integral, the weighted one agrees
   // (tests/flow/validation_force_methods.cpp). Away from bodies both are p to O(dt).
   weighted_array_to_field(work, alpha, k > 0, state_.p);
-  if (k == 2) fill_scalar_ghosts(grid_, bc_, state_.p);
-  apply_velocity_boundaries(grid_, bc_, u);
+  if (k == 2) fill_scalar_ghosts(block_, bc_, state_.p);
+  apply_velocity_boundaries(block_, bc_, u);
   timings_.other_s += seconds_since(t0);
 }
 
@@ -153,11 +140,18 @@ void FlowSolver::step(double dt) {
     l.momentum = {0, 0, 0};
     l.angular_momentum = {0, 0, 0};
   }
-  for (int k = 0; k < 3; ++k) stage(k, dt);
-  for (auto& l : loads_)
-    for (int c = 0; c < 3; ++c) {
-      l.momentum[c] /= dt;
-      l.angular_momentum[c] /= dt;
+  for (int k = 0; k < rk3::stages; ++k) stage(k, dt);
+  // the bodies' loads: this rank's share summed over all ranks, then per unit time
+  std::vector<double> sums;
+  for (const auto& l : loads_) {
+    sums.insert(sums.end(), l.momentum.begin(), l.momentum.end());
+    sums.insert(sums.end(), l.angular_momentum.begin(), l.angular_momentum.end());
+  }
+  block_.reducer.sum(sums);
+  for (std::size_t b = 0; b < loads_.size(); ++b)
+    for (std::size_t c = 0; c < 3; ++c) {
+      loads_[b].momentum[c] = sums[6 * b + c] / dt;
+      loads_[b].angular_momentum[c] = sums[6 * b + 3 + c] / dt;
     }
   state_.time += dt;
   state_.step += 1;
@@ -167,21 +161,17 @@ void FlowSolver::step(double dt) {
 
 StepLimits FlowSolver::limits() const {
   const auto& u = state_.u;
-  const int nx = grid_.n(0), ny = grid_.n(1), nz = grid_.n(2);
-  const double *ihx = grid_.metrics[0].ih(), *ihy = grid_.metrics[1].ih(), *ihz = grid_.metrics[2].ih();
-  const double *iwx = grid_.metrics[0].iw(), *iwy = grid_.metrics[1].iw(), *iwz = grid_.metrics[2].iw();
-  double c = 0.0, v = 0.0;
+  const double *ihx = block_.metrics[0].ih(), *ihy = block_.metrics[1].ih(), *ihz = block_.metrics[2].ih();
+  const double *iwx = block_.metrics[0].iw(), *iwy = block_.metrics[1].iw(), *iwz = block_.metrics[2].iw();
   auto pu = u[0].view(), pv = u[1].view(), pw = u[2].view();
   const Field* nuf = nu_model_ ? &nu_eff_ : nullptr;
-  const long long grid_cells = grid_.cells();
-#pragma omp parallel for collapse(2) schedule(static) if (parallel_worth(grid_cells)) reduction(max : c, v)
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        c = std::max(c, std::abs(pu(i, j, k)) * ihx[i] + std::abs(pv(i, j, k)) * ihy[j] + std::abs(pw(i, j, k)) * ihz[k]);
-        const double nu = nuf ? (*nuf)(i, j, k) : settings_.nu;
-        v = std::max(v, nu * (iwx[i] * iwx[i] + iwy[j] * iwy[j] + iwz[k] * iwz[k]));
-      }
+  const double nu = settings_.nu;
+  const double c = block_.reducer.max(reduce_max(block_.interior(), [&](int i, int j, int k) {
+    return std::abs(pu(i, j, k)) * ihx[i] + std::abs(pv(i, j, k)) * ihy[j] + std::abs(pw(i, j, k)) * ihz[k];
+  }));
+  const double v = block_.reducer.max(reduce_max(block_.interior(), [&](int i, int j, int k) {
+    return (nuf ? (*nuf)(i, j, k) : nu) * (iwx[i] * iwx[i] + iwy[j] * iwy[j] + iwz[k] * iwz[k]);
+  }));
   StepLimits l;
   l.convective = c > 0 ? settings_.cfl / c : 1e30;
   l.viscous = v > 0 ? settings_.fourier / v : 1e30;
@@ -199,58 +189,42 @@ double FlowSolver::cfl(double dt) const {
 }
 
 double FlowSolver::kinetic_energy() const {
-  const auto& u = state_.u;
-  double e = 0.0, vol = 0.0;
-  const int n[3] = {grid_.n(0), grid_.n(1), grid_.n(2)};
+  double e = 0.0;
   for (int d = 0; d < 3; ++d) {
-    // faces of component d: interior ones with the control volume h w w; boundary ones (bounded
-    // directions) with half a cell
-    const bool per = bc_.periodic(d);
-    const int lo = per ? 0 : -1;
-    const int hi = per ? n[d] : n[d];
-    const double* h = grid_.metrics[d].h();
-    const double* w = grid_.metrics[d].w();
+    // faces of component d: interior ones with the control volume h w w; boundary ones (on a
+    // domain face of a bounded direction) with half a cell
+    const int n = block_.n(d);
+    const bool low = block_.on_boundary(d, 0), high = block_.on_boundary(d, 1);
+    const double* h = block_.metrics[d].h();
+    const double* w = block_.metrics[d].w();
     const int d1 = (d + 1) % 3, d2 = (d + 2) % 3;
-    const double* w1 = grid_.metrics[d1].w();
-    const double* w2 = grid_.metrics[d2].w();
-    auto v = u[d].view();
-    double ed = 0.0;
-  const long long grid_cells = grid_.cells();
-#pragma omp parallel for collapse(2) schedule(static) if (parallel_worth(grid_cells)) reduction(+ : ed)
-    for (int q = 0; q < n[d2]; ++q)
-      for (int r = 0; r < n[d1]; ++r)
-        for (int a = lo; a < hi; ++a) {
-          int idx[3];
-          idx[d] = a;
-          idx[d1] = r;
-          idx[d2] = q;
-          double len = h[a];
-          if (!per && a == -1) len = 0.5 * w[0];
-          if (!per && a == n[d] - 1) len = 0.5 * w[n[d] - 1];
-          const double x = v(idx[0], idx[1], idx[2]);
-          ed += 0.5 * x * x * len * w1[r] * w2[q];
-        }
-    e += ed;
+    const double* w1 = block_.metrics[d1].w();
+    const double* w2 = block_.metrics[d2].w();
+    auto v = state_.u[d].view();
+    Box faces = block_.interior();
+    if (low) faces.lo[d] = -1;
+    e += reduce_sum(faces, [&](int i, int j, int k) {
+      const int idx[3] = {i, j, k};
+      const int a = idx[d];
+      double len = h[a];
+      if (low && a == -1) len = 0.5 * w[0];
+      if (high && a == n - 1) len = 0.5 * w[n - 1];
+      const double x = v(i, j, k);
+      return 0.5 * x * x * len * w1[idx[d1]] * w2[idx[d2]];
+    });
   }
-  vol = grid_.axes[0].length() * grid_.axes[1].length() * grid_.axes[2].length();
-  return e / vol;
+  return block_.reducer.sum(e) / block_.domain_volume;
 }
 
-double FlowSolver::max_divergence() const { return flow::max_divergence(grid_, state_.u); }
+double FlowSolver::max_divergence() const { return flow::max_divergence(block_, state_.u); }
 
 double FlowSolver::max_speed() const {
   double m = 0.0;
   for (int d = 0; d < 3; ++d) {
-    const auto& f = state_.u[d];
-    const auto n = decomp_.local;
-    auto v = f.view();
-  const long long grid_cells = grid_.cells();
-#pragma omp parallel for collapse(2) schedule(static) if (parallel_worth(grid_cells)) reduction(max : m)
-    for (int k = 0; k < n[2]; ++k)
-      for (int j = 0; j < n[1]; ++j)
-        for (int i = 0; i < n[0]; ++i) m = std::max(m, std::abs(v(i, j, k)));
+    auto v = state_.u[d].view();
+    m = std::max(m, reduce_max(block_.interior(), [&](int i, int j, int k) { return std::abs(v(i, j, k)); }));
   }
-  return m;
+  return block_.reducer.max(m);
 }
 
 std::array<double, 3> FlowSolver::cell_velocity(int i, int j, int k) const {

@@ -4,7 +4,7 @@
 // Equations (kinematic, density absorbed in the pressure p = P / rho, m^2/s^2):
 //   du/dt + div(u u) = -grad p + div(2 (nu + nu_t) S),   div u = 0.
 // Time integration: the low-storage three-stage Runge–Kutta scheme of Wray / Spalart, Moser &
-// Rogers (J. Comput. Phys. 96 (1991) 297) with a pressure projection at every stage, as in CaNS
+// Rogers (flow/rk3.hpp) with a pressure projection at every stage, as in CaNS
 // (Costa, Comput. Math. Appl. 76 (2018) 1853). Stage k (gamma, zeta, alpha = gamma + zeta):
 //   1. nu_t from the eddy-viscosity model (hook a), if any;
 //   2. R_k = convection + diffusion of u_{k-1};
@@ -81,7 +81,8 @@ class FlowSolver {
   const Grid& grid() const { return grid_; }
   const BoundarySet& boundaries() const { return bc_; }
   const SolverSettings& settings() const { return settings_; }
-  const Decomposition& decomposition() const { return decomp_; }
+  // This rank's block of the grid (flow/block.hpp): loop bounds, sliced metrics, the reducer.
+  const Block& block() const { return block_; }
   FlowState& state() { return state_; }
   const FlowState& state() const { return state_; }
   const StepTimings& timings() const { return timings_; }
@@ -129,7 +130,7 @@ class FlowSolver {
   Grid grid_;
   BoundarySet bc_;
   SolverSettings settings_;
-  Decomposition decomp_;
+  Block block_;
   FlowState state_;
   VelocityField rhs_;     // R_{k-1}, overwritten with R_k during the fused update
   VelocityField u_next_;  // the predicted velocity, swapped with state_.u after the update

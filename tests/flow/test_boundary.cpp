@@ -75,10 +75,10 @@ TEST(Boundary, InflowAnyDirectionWithOutflow) {
   FlowSolver s(Grid({axis(12, 2, false, 0.3), axis(8, 1, false, 0.2), axis(8, 1, false, 0.4)}), bc, st);
   // start from rest: the outflow must adapt; then check the converged free stream
   s.project_initial();
-  EXPECT_NEAR(net_outflow(s.grid(), bc, s.state().u), 0.0, 1e-12);
+  EXPECT_NEAR(net_outflow(s.block(), bc, s.state().u), 0.0, 1e-12);
   for (int n = 0; n < 400; ++n) {
     s.step(s.next_dt());
-    ASSERT_NEAR(net_outflow(s.grid(), bc, s.state().u), 0.0, 1e-11);
+    ASSERT_NEAR(net_outflow(s.block(), bc, s.state().u), 0.0, 1e-11);
   }
   EXPECT_LT(s.max_divergence(), 1e-10);
   // initialised with the free stream itself it stays exactly uniform

@@ -45,9 +45,9 @@ struct Fields {
   VelocityField u;
   Field p, nu_t;
   explicit Fields(const Grid& g)
-      : u(Decomposition::single({g.n(0), g.n(1), g.n(2)}), 1),
-        p(Decomposition::single({g.n(0), g.n(1), g.n(2)}), 1),
-        nu_t(Decomposition::single({g.n(0), g.n(1), g.n(2)}), 1) {}
+      : u({g.n(0), g.n(1), g.n(2)}, 1),
+        p({g.n(0), g.n(1), g.n(2)}, 1),
+        nu_t({g.n(0), g.n(1), g.n(2)}, 1) {}
 };
 
 // Sample n of N: cell-centred values (u, v, w, p, nu_t) at (y_j, z_k) are

@@ -13,6 +13,7 @@
 
 #include "flow/poisson.hpp"
 #include "flow/projection.hpp"
+#include "flow/rk3.hpp"
 #include "flow/sgs_models.hpp"
 #include "flow/solver.hpp"
 #include "mesh/primitives.hpp"
@@ -63,7 +64,7 @@ TEST(ImmersedForcing, RemovesTheMomentumOfSolidFacesAndZeroesThem) {
   const SolidMask mask = build_solid_mask(g, bodies);
   DirectForcing forcing(g, bodies, mask);
   EXPECT_EQ(forcing.solid_faces(), 40u + 48u + 40u);
-  VelocityField u(Decomposition::single({10, 10, 10}), 1);
+  VelocityField u({10, 10, 10}, 1);
   for (int k = 0; k < 10; ++k)
     for (int j = 0; j < 10; ++j)
       for (int i = 0; i < 10; ++i) {
@@ -106,7 +107,7 @@ TEST(ImmersedForcing, SurfaceIntegralIsExactForLinearPressureAndShear) {
   const std::vector<ImmersedBody> bodies{box_body("slab", {0, 0.4, 0}, {1, 0.6, 0.6}, {0.5, 0.5, 0.3})};
   const SolidMask mask = build_solid_mask(g, bodies);
   ASSERT_EQ(mask.solid_cells(), 8u * 4u * 6u);
-  const Decomposition dec = Decomposition::single({8, 20, 6});
+  const std::array<int, 3> dec = {8, 20, 6};
   VelocityField u(dec, 1);
   Field p(dec, 1);
   const double G = 3.0, gamma = 2.0, nu = 0.01;
@@ -146,23 +147,19 @@ class BalanceProbe : public ForcingHook {
  public:
   BalanceProbe(const Grid& g, const BoundarySet& bc, const std::vector<ImmersedBody>& bodies, const SolidMask& mask,
                double nu)
-      : bc_(bc), bodies_(bodies), mask_(mask), nu_(nu), inner_(g, bodies, mask) {
-    std::array<PoissonAxis, 3> axes;
-    for (int d = 0; d < 3; ++d)
-      axes[static_cast<std::size_t>(d)] =
-          PoissonAxis{g.axes[d].widths(), bc.periodic(d) ? PoissonBoundary::periodic : PoissonBoundary::neumann};
+      : bc_(bc), block_(whole_block(g, bc)), bodies_(bodies), mask_(mask), nu_(nu), inner_(g, bodies, mask) {
     PoissonOptions opt;
     opt.threads = 1;
     opt.planning = PoissonPlanning::estimate;
-    poisson_ = std::make_unique<PoissonSolver>(axes, opt);
+    poisson_ = std::make_unique<PoissonSolver>(make_poisson_axes(g, bc), opt);
   }
   std::string name() const override { return "balance-probe"; }
   std::vector<std::string> bodies() const override { return inner_.bodies(); }
   void apply(const Grid& g, const ForcingStage& st, VelocityField& u, std::vector<BodyLoad>& loads) override {
-    static constexpr double gamma[3] = {8.0 / 15.0, 5.0 / 12.0, 3.0 / 4.0}, zeta[3] = {0.0, -17.0 / 60.0, -5.0 / 12.0};
+    using rk3::gamma, rk3::zeta;
     const int k = st.stage;
-    const double alpha = gamma[k] + zeta[k], dt = st.dt_stage / alpha;
-    const Field* nu_now = solver->effective_viscosity();  // ν + ν_t of u_{k−1} (null without a model)
+    const double alpha = rk3::alpha(k), dt = st.dt_stage / alpha;
+    const Field* nu_now = st.effective_viscosity;  // ν + ν_t of u_{k−1} (null without a model)
     const std::array<double, 3> before = loads[0].momentum;
     inner_.apply(g, st, u, loads);
     Eigen::Vector3d removed;
@@ -179,11 +176,11 @@ class BalanceProbe : public ForcingHook {
     if (nu_now) nu_prev_ = *nu_now;
     u_prev_ = u;
     auto work = poisson_->workspace();
-    divergence_to_array(g, u_prev_, 1.0 / (alpha * dt), work);
+    divergence_to_array(block_, u_prev_, 1.0 / (alpha * dt), work);
     poisson_->solve(work);
-    correct_velocity_flat(g, bc_, work, alpha * dt, u_prev_);
-    apply_velocity_boundaries(g, bc_, u_prev_);
-    Field phi(Decomposition::single({g.n(0), g.n(1), g.n(2)}), 1);
+    correct_velocity_flat(block_, work, alpha * dt, u_prev_);
+    apply_velocity_boundaries(block_, bc_, u_prev_);
+    Field phi({g.n(0), g.n(1), g.n(2)}, 1);
     array_to_field(work, phi);
     pressure_prev_ = surface_loads(g, bodies_, mask_, u_prev_, phi, nu_, SurfaceStress::momentum_balance)[0].pressure;
     prev_alpha_dt_ = alpha * dt;
@@ -198,18 +195,18 @@ class BalanceProbe : public ForcingHook {
     return m;
   }
 
-  const FlowSolver* solver = nullptr;
   double worst = 0;  // largest relative residual |predicted − removed| / |removed| over the stages
   int checked = 0;
 
  private:
   Eigen::Vector3d flux(const Grid& g, const VelocityField& u, const Field* nuf) const {
-    const Field zero(Decomposition::single({g.n(0), g.n(1), g.n(2)}), 1);
+    const Field zero({g.n(0), g.n(1), g.n(2)}, 1);
     const SurfaceLoad l = surface_loads(g, bodies_, mask_, u, zero, nu_, SurfaceStress::momentum_balance, nuf)[0];
     return l.convective + l.viscous;
   }
 
   BoundarySet bc_;
+  Block block_;
   std::vector<ImmersedBody> bodies_;
   SolidMask mask_;
   double nu_;
@@ -231,7 +228,6 @@ void check_balance(bool les) {
   const SolidMask mask = build_solid_mask(s.grid(), bodies);
   auto probe = std::make_unique<BalanceProbe>(s.grid(), bc, bodies, mask, kCubeFlowNu);
   BalanceProbe* pr = probe.get();
-  pr->solver = &s;
   s.set_forcing(std::move(probe));
   if (les) {
     auto model = std::make_unique<VremanModel>(VremanSettings{.constant = 0.2});
@@ -261,7 +257,7 @@ TEST(ImmersedForcing, BalancedForcingSplitsTheForcingIntegralEveryStep) {
   FlowSolver s = cube_flow_solver();
   const std::vector<ImmersedBody> bodies = cube_flow_body();
   const SolidMask mask = build_solid_mask(s.grid(), bodies);
-  auto hook = std::make_unique<BalancedDirectForcing>(s, bodies, mask);
+  auto hook = std::make_unique<BalancedDirectForcing>(s.grid(), s.boundaries(), s.settings().nu, bodies, mask);
   const BalancedDirectForcing* h = hook.get();
   s.set_forcing(std::move(hook));
   auto model = std::make_unique<VremanModel>(VremanSettings{.constant = 0.1});

@@ -30,7 +30,8 @@ TEST(Projection, DivergenceOfGradientIsThePoissonOperator) {
   Grid g({stretched(10, 1.0, true, 0.3), stretched(8, 2.0, false, 0.5), stretched(6, 0.5, false, -0.4)});
   BoundarySet bc;  // x periodic; y, z walls (Neumann pressure)
   for (int f = 2; f < 6; ++f) bc.faces[f].type = BoundaryType::wall;
-  const Decomposition dec = Decomposition::single({10, 8, 6});
+  const std::array<int, 3> dec = {10, 8, 6};
+  const Block b = whole_block(g, bc);
   // a smooth-ish arbitrary pressure
   Field p(dec, 1);
   std::vector<double> flat(g.cells());
@@ -41,21 +42,18 @@ TEST(Projection, DivergenceOfGradientIsThePoissonOperator) {
         p(i, j, k) = v;
         flat[i + 10 * (j + 8 * k)] = v;
       }
-  fill_scalar_ghosts(g, bc, p);
+  fill_scalar_ghosts(b, bc, p);
   // u = G p on the faces the solver corrects (boundary faces of walls stay 0)
   VelocityField u(dec, 1);
-  correct_velocity(g, bc, p, -1.0, u);
-  apply_velocity_boundaries(g, bc, u);
+  correct_velocity(b, p, -1.0, u);
+  apply_velocity_boundaries(b, bc, u);
   std::vector<double> f(g.cells());
-  divergence_to_array(g, u, 1.0, f);
-  std::array<PoissonAxis, 3> axes;
-  for (int d = 0; d < 3; ++d)
-    axes[d] = PoissonAxis{g.axes[d].widths(), bc.periodic(d) ? PoissonBoundary::periodic : PoissonBoundary::neumann};
-  PoissonSolver solver(axes);
+  divergence_to_array(b, u, 1.0, f);
+  PoissonSolver solver(make_poisson_axes(g, bc));
   EXPECT_LT(solver.residual_max(flat, f), 1e-10);
   // the flat-array correction is the same operator
   VelocityField u2(dec, 1);
-  correct_velocity_flat(g, bc, flat, -1.0, u2);
+  correct_velocity_flat(b, flat, -1.0, u2);
   for (int c = 0; c < 3; ++c)
     for (int k = 0; k < 6; ++k)
       for (int j = 0; j < 8; ++j)
@@ -78,5 +76,5 @@ TEST(Projection, ProjectedFieldIsDivergenceFree) {
   EXPECT_GT(s.max_divergence(), 1.0);
   s.project_initial();
   EXPECT_LT(s.max_divergence(), 1e-11);
-  EXPECT_NEAR(net_outflow(g, bc, s.state().u), 0.0, 1e-12);
+  EXPECT_NEAR(net_outflow(s.block(), bc, s.state().u), 0.0, 1e-12);
 }

@@ -314,6 +314,32 @@ TEST(Run, ForceCoefficientsAndStatistics) {
   EXPECT_NEAR(j2["forces"]["total"]["Fx"]["mean"].get<double>(), column_mean(f, "total_Fx", 0.1), 1e-12 * column_scale(f, "total_Fx"));
 }
 
+// A run stopped at step 7 and continued with --restart writes the history and probe rows of the
+// run made in one go: the same steps (multiples of history_every and probe_every), no extra sample
+// where it stopped.
+TEST(Run, RestartedOutputsAreTheUninterruptedRowsRowForRow) {
+  TempDir d("restart_rows");
+  const std::vector<std::string> every{"output.history_every=5", "output.probe_every=5", "output.vtk=false"};
+  run_flow_case(options(d, "full", every));
+  std::vector<std::string> first = every;
+  first.push_back("time.max_steps=7");
+  run_flow_case(options(d, "split", first));
+  RunOptions again = options(d, "split", every);
+  again.restart = true;
+  run_flow_case(again);
+  for (const char* table : {"history.csv", "probes/line.csv"}) {
+    const auto full = fast::read_csv(d.path / "full" / table), split = fast::read_csv(d.path / "split" / table);
+    ASSERT_EQ(split.rows.size(), full.rows.size()) << table;
+    for (std::size_t r = 0; r < full.rows.size(); ++r) {
+      EXPECT_EQ(split.rows[r][0], full.rows[r][0]) << table << " row " << r;  // the step
+      EXPECT_EQ(split.rows[r][1], full.rows[r][1]) << table << " row " << r;  // the time
+    }
+  }
+  // the steps are the case's grid of multiples (and the last step)
+  const auto h = fast::read_csv(d.path / "split/history.csv");
+  for (std::size_t r = 0; r + 1 < h.rows.size(); ++r) EXPECT_EQ(static_cast<long long>(h.rows[r][0]) % 5, 0);
+}
+
 // A run continued with --restart reports the statistics of the whole history, equal to those of
 // the run made in one go.
 TEST(Run, ForceStatisticsCoverTheWholeHistoryAfterARestart) {

@@ -20,7 +20,7 @@ using test::stretched_axis;
 void expect_kernel_matches_point_function(const std::array<int, 3> n, const std::array<bool, 3> periodic, unsigned seed) {
   const Grid g({stretched_axis(n[0], 0.0, 1.1, periodic[0]), stretched_axis(n[1], -0.3, 0.9, periodic[1]),
                 stretched_axis(n[2], 1.0, 1.2, periodic[2])});
-  VelocityField u(Decomposition::single(n), 1);
+  VelocityField u(n, 1);
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> value(-2.0, 2.0);
   for (int d = 0; d < 3; ++d)
@@ -51,7 +51,7 @@ TEST(SgsGradientKernel, MatchesThePointFunctionForEveryBoundaryCombination) {
 TEST(SgsGradientKernel, AxisOfOneCellHasNoDerivativeAlongIt) {
   expect_kernel_matches_point_function({6, 5, 1}, {false, false, true}, 11);
   const Grid g({stretched_axis(6, 0.0, 1.1, false), stretched_axis(5, -0.3, 0.9, false), stretched_axis(1, 0.0, 1.0, true)});
-  VelocityField u(Decomposition::single({6, 5, 1}), 1);
+  VelocityField u({6, 5, 1}, 1);
   for (int d = 0; d < 3; ++d)
     for (int j = -1; j <= 5; ++j)
       for (int i = -1; i <= 6; ++i) u[d](i, j, 0) = 0.3 * i - 0.7 * j + d;

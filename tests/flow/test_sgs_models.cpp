@@ -39,7 +39,7 @@ void fill_linear(const Grid& g, VelocityField& u, const double A[3][3]) {
 
 TEST(SgsModels, CellGradientIsExactForLinearFieldsOnStretchedGrids) {
   const Grid g({stretched_axis(6, 0.0, 1.1), stretched_axis(5, -0.3, 0.9), stretched_axis(4, 1.0, 1.2)});
-  VelocityField u(Decomposition::single({6, 5, 4}), 1);
+  VelocityField u({6, 5, 4}, 1);
   const double A[3][3] = {{0.5, -1.0, 0.25}, {2.0, 0.1, -0.3}, {0.7, 0.4, -0.6}};
   fill_linear(g, u, A);
   for (int k = 0; k < 4; ++k)
@@ -56,7 +56,7 @@ TEST(SgsModels, CellGradientIsExactForLinearFieldsOnStretchedGrids) {
 
 TEST(SgsModels, VremanModelMatchesKernelAndZeroInSolid) {
   const Grid g({stretched_axis(6, 0.0, 1.1), stretched_axis(5, -0.3, 0.9), stretched_axis(4, 1.0, 1.2)});
-  const Decomposition dec = Decomposition::single({6, 5, 4});
+  const std::array<int, 3> dec = {6, 5, 4};
   VelocityField u(dec, 1);
   const double A[3][3] = {{0.5, -1.0, 0.25}, {2.0, 0.1, -0.3}, {0.7, 0.4, -0.6}};
   fill_linear(g, u, A);
@@ -87,7 +87,7 @@ TEST(SgsModels, DynamicModelOnALinearFieldGivesZero) {
   for (int i = 0; i <= 7; ++i) ay.faces.push_back(0.15 * i);
   for (int i = 0; i <= 6; ++i) az.faces.push_back(0.12 * i);
   const Grid g({ax, ay, az});
-  const Decomposition dec = Decomposition::single({8, 7, 6});
+  const std::array<int, 3> dec = {8, 7, 6};
   VelocityField u(dec, 1);
   const double A[3][3] = {{-2.0, -0.3, 0.0}, {-0.1, 0.5, -0.2}, {0.0, 0.4, 1.5}};
   fill_linear(g, u, A);

@@ -11,7 +11,7 @@ TEST(SgsOutputFields, RotationSolidAndViscosity) {
   Axis a;
   for (int i = 0; i <= 6; ++i) a.faces.push_back(-1.0 + i / 3.0);
   const Grid g({a, a, a});
-  const Decomposition dec = Decomposition::single({6, 6, 6});
+  const std::array<int, 3> dec = {6, 6, 6};
   VelocityField u(dec, 1);
   const double W = 1.5;
   for (int k = 0; k < 6; ++k)

@@ -59,7 +59,7 @@ Drag run_case(const ImmersedBody& body_in_unit_box, double l_ref, double frontal
                st);
   const std::vector<ImmersedBody> bodies{body_in_unit_box};
   const SolidMask mask = build_solid_mask(s.grid(), bodies);
-  auto hook = std::make_unique<BalancedDirectForcing>(s, bodies, mask);
+  auto hook = std::make_unique<BalancedDirectForcing>(s.grid(), s.boundaries(), s.settings().nu, bodies, mask);
   const BalancedDirectForcing* split = hook.get();
   s.set_forcing(std::move(hook));
   for (double& x : s.state().u[0].storage()) x = 1.0;
