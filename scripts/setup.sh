@@ -1,14 +1,17 @@
 #!/usr/bin/env bash
 # Set up FAST on Debian 12: install the system packages it needs (idempotent, quiet when all are
-# installed) and build it in Release into ./build. Runs as root, or through sudo when available.
-#   bash scripts/setup.sh            # install + build
+# installed) and build what the main job needs (the `fast` and `fast-flow` commands) in Release
+# into ./build. The tests and benchmarks are built by scripts/test.sh. Runs as root, or through
+# sudo when available. Compiles go through ccache (same sources in another clone: cache hits).
+#   bash scripts/setup.sh            # install + build the commands
 #   FAST_BUILD_DIR=out bash scripts/setup.sh
+#   FAST_TARGETS=all bash scripts/setup.sh   # everything (tests and benchmarks too)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 # Debian packages (docs/dependencies.md says why each one is here).
 packages=(
-  build-essential cmake ninja-build pkg-config git python3
+  build-essential cmake ninja-build pkg-config git python3 ccache
   libeigen3-dev libfftw3-dev libopenblas-dev liblapacke-dev
   libsqlite3-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
@@ -32,10 +35,14 @@ fi
 
 build_dir=${FAST_BUILD_DIR:-build}
 jobs=${FAST_JOBS:-$(nproc)}
+# ccache keyed on paths relative to the checkout, so a fresh clone elsewhere reuses the objects
+export CCACHE_BASEDIR=$PWD CCACHE_NOHASHDIR=1
 if [ ! -f "$build_dir/build.ninja" ]; then
-  cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release >"$build_dir.cmake.log" 2>&1 \
-    || { cat "$build_dir.cmake.log" >&2; exit 1; }
+  cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER_LAUNCHER=ccache \
+    >"$build_dir.cmake.log" 2>&1 || { cat "$build_dir.cmake.log" >&2; exit 1; }
 fi
-echo "setup: building FAST (Release) in $build_dir"
-cmake --build "$build_dir" -j "$jobs" -- --quiet
+targets=${FAST_TARGETS:-fast fast-flow}
+echo "setup: building FAST (Release) in $build_dir: $targets"
+# shellcheck disable=SC2086  # the targets are words
+cmake --build "$build_dir" -j "$jobs" --target $targets -- --quiet
 echo "setup: done — commands in $build_dir/bin (fast, fast-flow)"

@@ -8,8 +8,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 start=$(date +%s)
 
-bash scripts/setup.sh
+FAST_TARGETS=all bash scripts/setup.sh
 jobs=${FAST_JOBS:-$(nproc)}
+export CCACHE_BASEDIR=$PWD CCACHE_NOHASHDIR=1
 
 echo "test: unit and validation tests (Release)"
 status=0
@@ -23,6 +24,7 @@ if [ -z "${FAST_SKIP_SANITIZE:-}" ]; then
   echo "test: unit tests with AddressSanitizer + UndefinedBehaviorSanitizer"
   if [ ! -f build-asan/build.ninja ]; then
     cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+      -DCMAKE_CXX_COMPILER_LAUNCHER=ccache \
       -DFAST_SANITIZE=ON -DFAST_UNIT_ONLY=ON -DFAST_BUILD_BENCH=OFF >build-asan.cmake.log 2>&1 \
       || { cat build-asan.cmake.log >&2; exit 1; }
   fi
