@@ -70,6 +70,23 @@ function(fast_test name)
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# fast_mpi_test(NAME SOURCES... DEPENDS libs... RANKS counts...)
+#   One GoogleTest executable with its own main (MPI_Init, one result for all ranks), registered
+#   once per rank count as NAME.npN, run by mpirun (as root too; more ranks than cores allowed),
+#   labels `unit` and `mpi`, one OpenMP thread per rank.
+function(fast_mpi_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;DEPENDS;RANKS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE fast_options ${T_DEPENDS} GTest::gtest MPI::MPI_CXX OpenMP::OpenMP_CXX)
+  foreach(n ${T_RANKS})
+    add_test(NAME ${name}.np${n}
+             COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} ${n}
+                     $<TARGET_FILE:${name}>
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(${name}.np${n} PROPERTIES LABELS "unit;mpi" TIMEOUT 60 ENVIRONMENT OMP_NUM_THREADS=1)
+  endforeach()
+endfunction()
+
 # fast_glob_module(NAME DEPENDS libs...)
 #   The library of src/NAME from every .cpp in the folder (several people add files at once);
 #   an interface library while the folder holds headers only.
@@ -88,7 +105,9 @@ endfunction()
 
 # fast_test_folder(DEPENDS libs...)
 #   In tests/<module>/: every test_*.cpp is a `unit` test executable, every validation_*.cpp a
-#   `validation` one (longer physics checks at coarse resolution).
+#   `validation` one (longer physics checks at coarse resolution), every mpi_*.cpp a `unit` test
+#   run by mpirun on 1 to 4 ranks (not in the sanitizer build: Open MPI's own allocations are
+#   reported as leaks there).
 function(fast_test_folder)
   cmake_parse_arguments(F "" "" "DEPENDS" ${ARGN})
   get_filename_component(module ${CMAKE_CURRENT_SOURCE_DIR} NAME)
@@ -98,6 +117,13 @@ function(fast_test_folder)
     get_filename_component(base ${src} NAME_WE)
     fast_test(${module}_${base} SOURCES ${src} DEPENDS ${F_DEPENDS} LABELS unit TIMEOUT 300)
   endforeach()
+  if(NOT FAST_SANITIZE)
+    file(GLOB mpi_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi_*.cpp)
+    foreach(src ${mpi_tests})
+      get_filename_component(base ${src} NAME_WE)
+      fast_mpi_test(${module}_${base} SOURCES ${src} DEPENDS ${F_DEPENDS} RANKS 1 2 3 4)
+    endforeach()
+  endif()
   if(NOT FAST_UNIT_ONLY)
     foreach(src ${validation_tests})
       get_filename_component(base ${src} NAME_WE)

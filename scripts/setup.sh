@@ -15,6 +15,7 @@ packages=(
   libeigen3-dev libfftw3-dev libopenblas-dev liblapacke-dev
   libsqlite3-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libopenmpi-dev openmpi-bin
 )
 
 missing=()

@@ -17,11 +17,13 @@
 // Directions are exchanged x, y, z in turn over the full extent (ghosts included) of the other two,
 // so edge and corner ghosts end up consistent; the boundary conditions follow the same order.
 //
-// The solver runs on one rank today: Block::whole() is the whole grid and the Reducer returns its
-// argument. The MPI decomposition fills the same fields (offset, local, neighbours) and gives the
-// Reducer a communicator; no driver changes.
+// One rank: Block::whole() is the whole grid and the Reducer returns its argument. Many ranks
+// (MPI): Block::pencil() gives each rank an x-pencil (all of x, a range of y and z), the Reducer an
+// MPI_Allreduce over the decomposition's communicator and exchange_halos the neighbour exchange
+// (MPI_Sendrecv of whole ghost planes); the drivers do not change.
 
 #include <array>
+#include <memory>
 #include <span>
 
 #include "flow/field.hpp"
@@ -29,16 +31,24 @@
 
 namespace fast::flow {
 
+struct Communicator;  // the MPI communicator of a decomposition (block.cpp; MPI stays out of headers)
+
 // Combines per-rank partial results over all ranks of the run.
 class Reducer {
  public:
-  int ranks() const { return 1; }
-  int rank() const { return 0; }
-  double sum(double local) const { return local; }
-  double max(double local) const { return local; }
-  double min(double local) const { return local; }
+  Reducer() = default;  // one rank, no MPI
+  explicit Reducer(std::shared_ptr<const Communicator> comm) : comm_(std::move(comm)) {}
+  int ranks() const;
+  int rank() const;
+  double sum(double local) const;
+  double max(double local) const;
+  double min(double local) const;
   // Element-wise sum of several partial sums at once (one message on many ranks).
-  void sum(std::span<double> local) const { (void)local; }
+  void sum(std::span<double> local) const;
+  const Communicator* communicator() const { return comm_.get(); }
+
+ private:
+  std::shared_ptr<const Communicator> comm_;
 };
 
 struct Block {
@@ -47,11 +57,21 @@ struct Block {
   std::array<int, 3> local{};                        // cells of this block per direction
   std::array<bool, 3> periodic{};                    // the direction wraps around
   std::array<std::array<bool, 2>, 3> domain_face{};  // [d][side]: the block touches that domain face
-  std::array<AxisMetrics, 3> metrics;                // the grid's metrics for local indices -1..local[d]
+  std::array<int, 3> ranks{1, 1, 1};                 // ranks along each direction (x is never split)
+  std::array<int, 3> coords{};                       // this rank's place in that rank grid
+  std::array<std::array<int, 2>, 3> neighbour{{{-1, -1}, {-1, -1}, {-1, -1}}};  // rank across [d][side], -1 none
+  std::array<AxisMetrics, 3> metrics;  // the grid's metrics for local indices -1..local[d]
+  double domain_volume = 0.0;          // of the whole domain, m^3 (the same on every rank)
   Reducer reducer;
 
   // The whole grid as one block (one rank).
   static Block whole(const Grid& grid, std::array<bool, 3> periodic);
+  // This rank's block of the x-pencil decomposition over all ranks of MPI_COMM_WORLD: x whole on
+  // every rank, y split over pencils[0] ranks and z over pencils[1] (as evenly as the cells allow,
+  // the first ranks taking one more). pencils = {0, 0}: chosen by choose_pencils(). Without MPI
+  // (not initialised, or one rank) the whole grid. InputError (key parallel.pencils) when the layout
+  // does not multiply to the rank count or puts more ranks than cells along a direction.
+  static Block pencil(const Grid& grid, std::array<bool, 3> periodic, std::array<int, 2> pencils = {0, 0});
 
   int n(int d) const { return local[d]; }
   long long cells() const { return 1LL * local[0] * local[1] * local[2]; }
@@ -59,9 +79,13 @@ struct Block {
   bool on_boundary(int d, int side) const { return !periodic[d] && domain_face[d][side]; }
   // The interior cell box [0, local).
   Box interior() const { return {{0, 0, 0}, local}; }
-  // Sum of cell volumes of the whole domain, m^3 (the same on every rank).
-  double domain_volume = 0.0;
 };
+
+// The pencil layout {p_y, p_z} for `ranks` ranks on ny x nz cells: p_y p_z = ranks, as square as
+// possible, each at most the cells of its direction; InputError when none exists.
+std::array<int, 2> choose_pencils(int ranks, int ny, int nz);
+// InputError unless p_y p_z = ranks and p_y <= ny, p_z <= nz (one line naming the layout).
+void check_pencils(std::array<int, 2> pencils, int ranks, int ny, int nz);
 
 // Fill the ghost layers of `f` along direction d that belong to other blocks or to the periodic
 // image of the domain, over the full extent (ghosts included) of the other two directions.

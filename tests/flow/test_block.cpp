@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "core/error.hpp"
 #include "flow/block.hpp"
 #include "stretched_axis.hpp"
 
@@ -103,4 +104,36 @@ TEST(Block, HaloExchangeOfABoundedDirectionWritesNothing) {
   const std::vector<double> before(f.storage().begin(), f.storage().end());
   for (int d = 0; d < 3; ++d) exchange_halos(f, b, d);
   EXPECT_TRUE(std::equal(before.begin(), before.end(), f.storage().begin()));
+}
+
+TEST(Block, PencilLayoutIsTheSquarestThatFits) {
+  EXPECT_EQ(choose_pencils(1, 1, 1), (std::array<int, 2>{1, 1}));
+  EXPECT_EQ(choose_pencils(4, 8, 8), (std::array<int, 2>{2, 2}));
+  // 6 ranks on 12 x 4: 3 x 2 leaves 4 x 2 cells per rank, 6 x 1 leaves 2 x 4, 2 x 3 only 6 x 1.3
+  EXPECT_EQ(choose_pencils(6, 12, 4), (std::array<int, 2>{3, 2}));
+  EXPECT_EQ(choose_pencils(5, 3, 10), (std::array<int, 2>{1, 5}));
+}
+
+TEST(Block, ImpossibleLayoutsAreOneLineErrors) {
+  // more ranks than the cells of y and z allow
+  EXPECT_THROW(choose_pencils(4, 1, 3), fast::InputError);
+  try {
+    check_pencils({3, 1}, 4, 8, 8);
+    FAIL() << "a layout of 3 ranks for 4 was accepted";
+  } catch (const fast::InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("parallel.pencils"), std::string::npos) << m;
+    EXPECT_NE(m.find("[3, 1]"), std::string::npos) << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  }
+  EXPECT_THROW(check_pencils({4, 1}, 4, 3, 8), fast::InputError);  // 4 ranks along 3 cells of y
+  EXPECT_THROW(check_pencils({1, 4}, 4, 8, 3), fast::InputError);
+  EXPECT_NO_THROW(check_pencils({2, 2}, 4, 2, 2));
+}
+
+TEST(Block, WithoutMpiThePencilIsTheWholeGrid) {
+  const Grid g = test_grid(true, true, false);
+  const Block b = Block::pencil(g, {true, true, false});
+  EXPECT_EQ(b.reducer.ranks(), 1);
+  for (int d = 0; d < 3; ++d) EXPECT_EQ(b.local[d], g.n(d));
 }
