@@ -1,5 +1,7 @@
 #include "core/config.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fmt/format.h>
 #include <sstream>
@@ -58,6 +60,49 @@ bool in_range(double v, const RealSpec& s) {
   if (s.min && (s.min_open ? !(v > *s.min) : !(v >= *s.min))) return false;
   if (s.max && (s.max_open ? !(v < *s.max) : !(v <= *s.max))) return false;
   return true;
+}
+
+// Edit distance between two keys (optimal string alignment: insertions, deletions, substitutions
+// and transpositions of neighbours each cost 1), case-insensitive.
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  auto low = [](char c) { return static_cast<char>(std::tolower(static_cast<unsigned char>(c))); };
+  const std::size_t n = a.size(), m = b.size();
+  std::vector<std::vector<std::size_t>> d(n + 1, std::vector<std::size_t>(m + 1));
+  for (std::size_t i = 0; i <= n; ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= m; ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= n; ++i)
+    for (std::size_t j = 1; j <= m; ++j) {
+      const std::size_t cost = low(a[i - 1]) == low(b[j - 1]) ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && low(a[i - 1]) == low(b[j - 2]) && low(a[i - 2]) == low(b[j - 1]))
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[n][m];
+}
+
+// Whether `typed` is close enough to `declared` to be taken for a misspelling of it: at most 2 edits,
+// and fewer than a third of the longer key's length (so "x" is not a misspelling of "y").
+bool close_to(std::string_view typed, std::string_view declared) {
+  const std::size_t d = edit_distance(typed, declared);
+  return d <= 2 && 3 * d < std::max(typed.size(), declared.size());
+}
+
+// The declared key of `known` closest to `typed` when it is close enough to suggest, else "".
+std::string suggestion(std::string_view typed, const std::set<std::string>& known) {
+  std::string best;
+  std::size_t best_d = std::string::npos;
+  for (const auto& k : known) {
+    if (!close_to(typed, k)) continue;
+    if (std::size_t d = edit_distance(typed, k); d < best_d) best_d = d, best = k;
+  }
+  return best;
+}
+
+// Table path for the `known` map: array elements "a[2]" share the declarations of "a[]".
+std::string known_path_of(std::string path) {
+  if (auto br = path.rfind('['); br != std::string::npos && !path.empty() && path.back() == ']')
+    path = path.substr(0, br) + "[]";
+  return path;
 }
 
 // The table at dotted `path` inside `root`, created as needed (array elements "a[2]" are not created).
@@ -185,11 +230,10 @@ void Config::finish() const {
         continue;
       }
       std::string known;
-      std::string known_path = path;
-      if (auto br = known_path.rfind('['); br != std::string::npos && known_path.back() == ']')
-        known_path = known_path.substr(0, br) + "[]";
-      if (auto it = st.known.find(known_path); it != st.known.end()) {
+      std::string hint;
+      if (auto it = st.known.find(known_path_of(path)); it != st.known.end()) {
         for (const auto& n : it->second) known += (known.empty() ? "" : ", ") + n;
+        if (std::string s = suggestion(k.str(), it->second); !s.empty()) hint = fmt::format("did you mean '{}'? ", s);
       }
       ErrorContext c;
       if (st.overridden.count(full)) {
@@ -199,7 +243,8 @@ void Config::finish() const {
         c.line = static_cast<int>(node.source().begin.line);
       }
       c.detail = fmt::format("unknown key '{}'", full);
-      if (!known.empty()) c.detail += fmt::format(" (known keys{}: {})", path.empty() ? "" : " in [" + path + "]", known);
+      if (!known.empty())
+        c.detail += fmt::format(" ({}known keys{}: {})", hint, path.empty() ? "" : " in [" + path + "]", known);
       throw InputError(c);
     }
   };
@@ -224,10 +269,7 @@ Section::Section(std::shared_ptr<ConfigState> state, const toml::table* table, s
 std::string Section::full_key(std::string_view key) const { return join(path_, key); }
 
 const toml::node* Section::find(std::string_view key) const {
-  std::string known_path = path_;
-  if (auto br = known_path.rfind('['); br != std::string::npos && known_path.back() == ']')
-    known_path = known_path.substr(0, br) + "[]";
-  state_->known[known_path].insert(std::string(key));
+  state_->known[known_path_of(path_)].insert(std::string(key));
   return table_ ? table_->get(key) : nullptr;
 }
 
@@ -263,12 +305,41 @@ void Section::fail(std::string_view key, std::string_view expected, std::string_
   throw InputError(c);
 }
 
-namespace {
-[[noreturn]] void missing(const ConfigState& st, const std::string& full, std::string_view expected) {
-  throw InputError(ErrorContext{.file = st.origin, .key = full, .expected = std::string(expected),
-                                .detail = "required key is missing"});
+void Section::missing(std::string_view key, std::string_view expected) const {
+  // A key of this table that nobody has declared (read) and that is close to the missing one is most
+  // likely the user's spelling of it: report that key, with its line, instead of the missing one.
+  // Keys not close to it may still be declared by code that reads this table later, so they are left
+  // to finish().
+  if (table_) {
+    const std::set<std::string>& declared = state_->known[known_path_of(path_)];
+    const toml::node* typo = nullptr;
+    std::string typo_key;
+    std::size_t best = std::string::npos;
+    for (auto&& [k, node] : *table_) {
+      if (declared.count(std::string(k.str())) || state_->consumed.count(full_key(k.str()))) continue;
+      if (!close_to(k.str(), key)) continue;
+      if (std::size_t d = edit_distance(k.str(), key); d < best) best = d, typo = &node, typo_key = k.str();
+    }
+    if (typo) {
+      ErrorContext c;
+      const std::string full = full_key(typo_key);
+      if (state_->overridden.count(full)) {
+        c.file = "--set";
+      } else {
+        c.file = state_->origin;
+        c.line = static_cast<int>(typo->source().begin.line);
+      }
+      std::string closest = suggestion(typo_key, declared);
+      if (closest.empty()) closest = std::string(key);
+      c.detail = fmt::format("unknown key '{}' (did you mean '{}'?)", full, closest);
+      throw InputError(c);
+    }
+  }
+  ErrorContext c{.file = state_->origin, .key = full_key(key), .expected = std::string(expected),
+                 .detail = "required key is missing"};
+  if (table_ && !path_.empty() && table_->source().begin.line > 0) c.line = static_cast<int>(table_->source().begin.line);
+  throw InputError(c);
 }
-}  // namespace
 
 std::optional<double> Section::optional_real(std::string_view key, const RealSpec& spec) const {
   const toml::node* n = find(key);
@@ -285,7 +356,7 @@ std::optional<double> Section::optional_real(std::string_view key, const RealSpe
 
 double Section::real(std::string_view key, const RealSpec& spec) const {
   if (auto v = optional_real(key, spec)) return *v;
-  if (!spec.def) missing(*state_, full_key(key), describe(spec));
+  if (!spec.def) missing(key, describe(spec));
   table_at(state_->resolved, path_).insert_or_assign(std::string(key), *spec.def);
   return *spec.def;
 }
@@ -294,7 +365,7 @@ std::int64_t Section::integer(std::string_view key, const IntSpec& spec) const {
   const toml::node* n = find(key);
   std::int64_t v;
   if (!n) {
-    if (!spec.def) missing(*state_, full_key(key), describe(spec));
+    if (!spec.def) missing(key, describe(spec));
     v = *spec.def;
   } else {
     mark(key);
@@ -311,7 +382,7 @@ bool Section::boolean(std::string_view key, std::optional<bool> def) const {
   const toml::node* n = find(key);
   bool v;
   if (!n) {
-    if (!def) missing(*state_, full_key(key), "true or false");
+    if (!def) missing(key, "true or false");
     v = *def;
   } else {
     mark(key);
@@ -333,7 +404,7 @@ std::string Section::text(std::string_view key, const TextSpec& spec) const {
   const toml::node* n = find(key);
   std::string v;
   if (!n) {
-    if (!spec.def) missing(*state_, full_key(key), expected);
+    if (!spec.def) missing(key, expected);
     v = *spec.def;
   } else {
     mark(key);
@@ -354,7 +425,7 @@ std::vector<double> Section::reals(std::string_view key, std::size_t size, const
   const toml::node* n = find(key);
   std::vector<double> v;
   if (!n) {
-    if (!def) missing(*state_, full_key(key), expected);
+    if (!def) missing(key, expected);
     v = *def;
   } else {
     mark(key);
@@ -379,7 +450,7 @@ std::vector<std::string> Section::texts(std::string_view key, std::optional<std:
   const toml::node* n = find(key);
   std::vector<std::string> v;
   if (!n) {
-    if (!def) missing(*state_, full_key(key), "an array of strings");
+    if (!def) missing(key, "an array of strings");
     v = *def;
   } else {
     mark(key);
@@ -403,7 +474,7 @@ Eigen::MatrixXd Section::matrix(std::string_view key, int rows, int cols, std::o
   const toml::node* n = find(key);
   Eigen::MatrixXd m;
   if (!n) {
-    if (!def) missing(*state_, full_key(key), expected);
+    if (!def) missing(key, expected);
     m = *def;
   } else {
     mark(key);

@@ -102,6 +102,11 @@ class Section {
   std::string full_key(std::string_view key) const;
   const toml::node* find(std::string_view key) const;
   void mark(std::string_view key) const;
+  // Throw for the required `key` that is absent. A key of this table that was never declared and is
+  // within a small edit distance of `key` is reported first, as an unknown key with its line and a
+  // "did you mean" of the closest declared key; otherwise "<path.key>: expected <expected> (required
+  // key is missing)".
+  [[noreturn]] void missing(std::string_view key, std::string_view expected) const;
 
   std::shared_ptr<ConfigState> state_;
   const toml::table* table_ = nullptr;

@@ -153,3 +153,38 @@ TEST(Config, ArrayOfTablesSectionsAndUnknownKeyInside) {
 TEST(Config, FromFileMissingFile) {
   EXPECT_EQ(message_of([] { Config::from_file("/nonexistent/x.toml"); }), "/nonexistent/x.toml: no such file");
 }
+
+// Issue #18 item 4: a misspelt key is reported as itself (line, did-you-mean), not as the missing
+// key it was meant to be.
+TEST(Config, MisspeltKeyReportedBeforeTheMissingOne) {
+  auto cfg = Config::from_string("[reference]\narea_m2 = 0.6\n\n[mass]\ninertia_kg_m2 = 1\nmas_kg = 90\n", "model.toml");
+  auto mass = cfg.root().section("mass");
+  mass.real("inertia_kg_m2");
+  EXPECT_EQ(message_of([&] { mass.real("mass_kg", {.min = 0, .min_open = true}); }),
+            "model.toml:6: unknown key 'mass.mas_kg' (did you mean 'mass_kg'?)");
+  // A transposition counts as one edit; the suggestion is the closest declared key.
+  auto cfg2 = Config::from_string("[mass]\nmsas_kg = 90\n", "m.toml");
+  EXPECT_EQ(message_of([&] { cfg2.root().section("mass").integer("mass_kg"); }),
+            "m.toml:2: unknown key 'mass.msas_kg' (did you mean 'mass_kg'?)");
+}
+
+TEST(Config, UnrelatedUndeclaredKeyLeavesTheMissingKeyError) {
+  // "cg_m" may be read later by other code: it is not a spelling of "mass_kg", so the missing key is
+  // the error (located at its table), and cg_m is left to finish().
+  auto cfg = Config::from_string("[mass]\ncg_m = 1\n", "m.toml");
+  EXPECT_EQ(message_of([&] { cfg.root().section("mass").real("mass_kg"); }),
+            "m.toml:1: mass.mass_kg: expected a number (required key is missing)");
+}
+
+TEST(Config, MisspeltKeyInOverrideNamesSet) {
+  auto cfg = Config::from_string("[mass]\n", "m.toml", {"mass.mass_gk=90"});
+  EXPECT_EQ(message_of([&] { cfg.root().section("mass").real("mass_kg"); }),
+            "--set: unknown key 'mass.mass_gk' (did you mean 'mass_kg'?)");
+}
+
+TEST(Config, FinishSuggestsTheClosestDeclaredKey) {
+  auto cfg = Config::from_string("[reference]\naera_m2 = 0.6\n", "m.toml");
+  cfg.root().section("reference").real("area_m2", {.def = 1.0});
+  EXPECT_EQ(message_of([&] { cfg.finish(); }),
+            "m.toml:2: unknown key 'reference.aera_m2' (did you mean 'area_m2'? known keys in [reference]: area_m2)");
+}
