@@ -2,6 +2,8 @@
 // Exit codes: 0 success, 2 bad input (a file, key, value or option), 1 failure at run time.
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <exception>
 
@@ -28,6 +30,24 @@ GlobalOptions& global_options() {
   static GlobalOptions g;
   return g;
 }
+
+namespace {
+// Every numeric option of `app` and its subcommands refuses NaN and infinities ("nan", "inf",
+// "1e999"), which CLI11 would otherwise convert: "error: --speed: 'nan' is not a finite number".
+void refuse_non_finite(CLI::App& app) {
+  const CLI::Validator finite(
+      [](std::string& s) -> std::string {
+        char* end = nullptr;
+        const long double v = std::strtold(s.c_str(), &end);
+        if (end != s.c_str() && *end == '\0' && !std::isfinite(v)) return "'" + s + "' is not a finite number";
+        return {};
+      },
+      "", "FINITE");
+  for (CLI::Option* o : app.get_options())
+    if (o->get_type_size() != 0 && o->get_type_name().find("FLOAT") != std::string::npos) o->check(finite);
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) refuse_non_finite(*sub);
+}
+}  // namespace
 
 }  // namespace fast::cli
 
@@ -60,6 +80,7 @@ int main(int argc, char** argv) {
   auto cmds = cli::commands();
   std::stable_sort(cmds.begin(), cmds.end(), [](const auto& a, const auto& b) { return a.order < b.order; });
   for (const auto& c : cmds) c.setup(app);
+  cli::refuse_non_finite(app);
 
   try {
     app.parse(argc, argv);

@@ -349,6 +349,7 @@ std::optional<double> Section::optional_real(std::string_view key, const RealSpe
   if (auto d = n->value_exact<double>()) v = *d;
   else if (auto i = n->value_exact<std::int64_t>()) v = static_cast<double>(*i);
   else fail(key, describe(spec));
+  if (!std::isfinite(v)) fail(key, describe(spec), "not a finite number");
   if (!in_range(v, spec)) fail(key, describe(spec));
   table_at(state_->resolved, path_).insert_or_assign(std::string(key), v);
   return v;
@@ -436,6 +437,7 @@ std::vector<double> Section::reals(std::string_view key, std::size_t size, const
       if (auto d = e.value_exact<double>()) x = *d;
       else if (auto i = e.value_exact<std::int64_t>()) x = static_cast<double>(*i);
       else fail(key, expected);
+      if (!std::isfinite(x)) fail(key, expected, "not a finite number");
       if (!in_range(x, spec)) fail(key, expected);
       v.push_back(x);
     }
@@ -492,7 +494,7 @@ Eigen::MatrixXd Section::matrix(std::string_view key, int rows, int cols, std::o
         if (auto d = e.value_exact<double>()) row.push_back(*d);
         else if (auto i = e.value_exact<std::int64_t>()) row.push_back(static_cast<double>(*i));
         else fail(key, expected);
-        if (!std::isfinite(row.back())) fail(key, expected, "non-finite value");
+        if (!std::isfinite(row.back())) fail(key, expected, "not a finite number");
       }
       vals.push_back(std::move(row));
     }

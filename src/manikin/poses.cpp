@@ -1,5 +1,7 @@
 #include "manikin/poses.hpp"
 
+#include <cmath>
+
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -174,6 +176,9 @@ JointAngles parse_angle_assignments(const std::vector<std::string>& assignments,
     }
     if (used == 0 || used != value.size())
       throw InputError(ErrorContext{.file = origin, .key = key, .value = value, .expected = "an angle in deg"});
+    if (!std::isfinite(v))
+      throw InputError(ErrorContext{.file = origin, .key = key, .value = value, .expected = "an angle in deg",
+                                    .detail = "not a finite number"});
     a[key] = v;
   }
   return a;

@@ -109,3 +109,12 @@ TEST(DynamicsCli, BadInputExitsTwoWithOneLine) {
   const std::string bad = write_temp("bad.csv", "1, 2, 3\n4, 5, 6\n");
   expect_input_error("dynamics --matrix " + bad, "square");
 }
+
+// NaN and infinities are refused by name, in files, --set values and numeric options alike.
+TEST(DynamicsCli, NonFiniteNumbersRefusedByName) {
+  expect_input_error("dynamics examples/dynamics/parachutist.toml --set mass.mass_kg=nan",
+                     "--set: mass.mass_kg = nan: expected a number > 0 (not a finite number)");
+  expect_input_error("simulate examples/dynamics/parachutist.toml --dt nan", "--dt: 'nan' is not a finite number");
+  expect_input_error("simulate examples/dynamics/parachutist.toml --speed0 -inf", "--speed0: '-inf' is not a finite number");
+  expect_input_error("simulate examples/dynamics/parachutist.toml --alt0 1e999", "--alt0: '1e999' is not a finite number");
+}

@@ -188,3 +188,20 @@ TEST(Config, FinishSuggestsTheClosestDeclaredKey) {
   EXPECT_EQ(message_of([&] { cfg.finish(); }),
             "m.toml:2: unknown key 'reference.aera_m2' (did you mean 'area_m2'? known keys in [reference]: area_m2)");
 }
+
+// NaN and infinities are refused by name (file, line, key, value) in every number accessor.
+TEST(Config, NonFiniteNumbersRefused) {
+  auto cfg = Config::from_string("x = nan\ny = inf\nz = [1.0, -inf]\nm = [[1.0, nan]]\n", "c.toml");
+  auto r = cfg.root();
+  EXPECT_EQ(message_of([&] { r.real("x"); }), "c.toml:1: x = nan: expected a number (not a finite number)");
+  EXPECT_EQ(message_of([&] { r.optional_real("y", {.min = 0}); }),
+            "c.toml:2: y = inf: expected a number >= 0 (not a finite number)");
+  EXPECT_NE(message_of([&] { r.reals("z", 2); }).find("c.toml:3: z = [ 1.0, -inf ]"), std::string::npos)
+      << message_of([&] { r.reals("z", 2); });
+  EXPECT_NE(message_of([&] { r.reals("z", 2); }).find("(not a finite number)"), std::string::npos);
+  EXPECT_NE(message_of([&] { r.matrix("m", 1, 2); }).find("c.toml:4: m = "), std::string::npos);
+  EXPECT_NE(message_of([&] { r.matrix("m", 1, 2); }).find("(not a finite number)"), std::string::npos);
+  auto over = Config::from_string("", "c.toml", {"a.x=-inf"});
+  EXPECT_EQ(message_of([&] { over.root().section("a").real("x", {.def = 1.0}); }),
+            "--set: a.x = -inf: expected a number (not a finite number)");
+}

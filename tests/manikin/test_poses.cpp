@@ -88,3 +88,16 @@ TEST(Poses, PoseFileErrors) {
   EXPECT_EQ(read_pose_file(beyond, true).angles.at("knee_l.flexion_deg"), 150);
   EXPECT_THROW(parse_angle_assignments({"knee_l.flexion_deg=abc"}), fast::InputError);
 }
+
+// NaN and infinite angles are refused by name (validate_angles would let NaN through the limits).
+TEST(Poses, NonFiniteAngleRefused) {
+  for (const char* v : {"nan", "inf", "-inf"}) {
+    try {
+      parse_angle_assignments({std::string("knee_l.flexion_deg=") + v}, "--set");
+      FAIL() << v;
+    } catch (const fast::InputError& e) {
+      EXPECT_EQ(std::string(e.what()), std::string("--set: knee_l.flexion_deg = ") + v +
+                                           ": expected an angle in deg (not a finite number)");
+    }
+  }
+}
