@@ -106,7 +106,7 @@ nlohmann::json run_demo(const DemoOptions& o) {
     const double v = rep.terminal.at(0).airspeed_m_s;
     s["plausibility"] = {{"published_belly_to_earth_m_s", kPublishedBellyToEarthSpeed_m_s},
                          {"deviation_percent", 100.0 * (v - kPublishedBellyToEarthSpeed_m_s) / kPublishedBellyToEarthSpeed_m_s},
-                         {"source", "widely reported belly-to-earth fall rate (~120 mph), shared/guide/references.md"}};
+                         {"source", kPublishedBellyToEarthSource}};
     // the mass-independent drag area at the trim (sea level) against the published one
     const double drag_area_m2 = terminal_drag_area_m2(a.model.mass_kg, rep.terminal.at(0).density_kg_m3, v);
     s["plausibility"]["mass_kg"] = a.model.mass_kg;
@@ -126,7 +126,7 @@ nlohmann::json run_demo(const DemoOptions& o) {
       const double v = rep.terminal[0].airspeed_m_s;
       s["plausibility"] = {{"published_belly_to_earth_m_s", kPublishedBellyToEarthSpeed_m_s},
                            {"deviation_percent", 100.0 * (v - kPublishedBellyToEarthSpeed_m_s) / kPublishedBellyToEarthSpeed_m_s},
-                           {"source", "widely reported belly-to-earth fall rate (~120 mph), shared/guide/references.md"}};
+                           {"source", kPublishedBellyToEarthSource}};
     } else {
       s["terminal_velocity_m_s"] = {{"sea_level", nullptr}, {"3000m", nullptr}};
     }

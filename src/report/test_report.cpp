@@ -313,8 +313,9 @@ TestReport write_test_report(const fs::path& database, const std::string& test, 
           "Plausibility: the published belly-to-earth fall rate at low altitude is about {:.1f} m/s (≈ 120 mph) for a "
           "typical jumper of about 80 kg; this model ({:.1f} kg) gives {:.1f} m/s at sea level ({:+.0f} %). The "
           "mass-independent drag area at the trim, C_D S = 2 m g / (ρ V²) = {:.3f} m², is {:+.0f} % from the published "
-          "≈ {:.2f} m².",
-          kPublishedBellyToEarthSpeed_m_s, model.mass_kg, v0, dev, drag_area_m2, area_dev, kPublishedBellyToEarthDragArea_m2);
+          "≈ {:.2f} m² (source: {}).",
+          kPublishedBellyToEarthSpeed_m_s, model.mass_kg, v0, dev, drag_area_m2, area_dev, kPublishedBellyToEarthDragArea_m2,
+          kPublishedBellyToEarthSource);
       if (std::abs(area_dev) > 5)
         plaus += " The grid is the first suspect for the difference (see the grid-resolution note below): limbs a cell or "
                  "two thick are under-resolved by the stair-step surface, and their drag with them; the Reynolds number "

@@ -62,11 +62,14 @@ struct TestReport {
   std::optional<GridResolution> resolution;  // when runs are complete
 };
 
-// Published belly-to-earth fall rate at low altitude (≈ 120 mph; references.md) used for the
+// Published belly-to-earth fall rate at low altitude (≈ 120 mph; docs/references.md) used for the
 // plausibility remark of the report, m/s.
 inline constexpr double kPublishedBellyToEarthSpeed_m_s = 54.5;
-// Drag area C_D S = 2 m g / (rho V^2) of the same fall: about 0.44 m^2 (80 kg, sea level; references.md).
+// Drag area C_D S = 2 m g / (rho V^2) of the same fall: about 0.44 m^2 (80 kg, sea level; docs/references.md).
 inline constexpr double kPublishedBellyToEarthDragArea_m2 = 0.44;
+// Where the two values above come from, as summary.json and the report cite it (a path in the project).
+inline constexpr const char* kPublishedBellyToEarthSource =
+    "widely reported belly-to-earth fall rate (~120 mph), docs/references.md";
 
 // Drag area C_D S = 2 m g / (ρ V²) of a fall at terminal speed V (m²): unlike the speed, it does
 // not depend on the mass.

@@ -1,6 +1,6 @@
 // US Standard Atmosphere 1976 against the standard's own tables (NOAA-S/T 76-1562, Table I, geometric
 // altitude; values printed there to 5 significant digits) and the geopotential densities quoted in
-// ../shared/guide/references.md.
+// docs/references.md.
 #include "dynamics/atmosphere.hpp"
 
 #include <gtest/gtest.h>
@@ -49,7 +49,7 @@ TEST(Atmosphere, GeometricAltitudeTable) {
 }
 
 TEST(Atmosphere, GeopotentialDensitiesOfReferences) {
-  // ../shared/guide/references.md: 0.9091 at 3 km, 0.7361 at 5 km, 0.4127 at 10 km (geopotential)
+  // docs/references.md: 0.9091 at 3 km, 0.7361 at 5 km, 0.4127 at 10 km (geopotential)
   EXPECT_NEAR(standard_atmosphere_geopotential(3000).density_kg_m3, 0.9091, 1e-4);
   EXPECT_NEAR(standard_atmosphere_geopotential(5000).density_kg_m3, 0.7361, 1e-4);
   EXPECT_NEAR(standard_atmosphere_geopotential(10000).density_kg_m3, 0.4127, 1e-4);

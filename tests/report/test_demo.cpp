@@ -58,6 +58,11 @@ TEST(Demo, SummaryKeysAndValuesAgreeWithTheDynamicsModule) {
   EXPECT_NEAR(s["terminal_velocity_m_s"]["sea_level"].get<double>(), v0, 0.01 * v0);
   EXPECT_NEAR(s["terminal_velocity_m_s"]["3000m"].get<double>(), v3, 0.01 * v3);
   EXPECT_NEAR(s["plausibility"]["deviation_percent"].get<double>(), 100 * (v0 - 54.5) / 54.5, 1.5);
+  // The published values are cited from a page of the project, which exists, not from outside it.
+  const std::string source = s["plausibility"]["source"].get<std::string>();
+  EXPECT_NE(source.find("docs/references.md"), std::string::npos) << source;
+  EXPECT_EQ(source.find("shared/"), std::string::npos) << source;
+  EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(FAST_SOURCE_DIR) / "docs" / "references.md"));
 
   EXPECT_NEAR(s["resolution"]["cells_per_body_length"].get<double>(), 20.0, 1e-9);  // the demo's grid, "20"
 
