@@ -133,6 +133,20 @@ IkResult solve_ik(const BodyGeometry& g, const JointAngles& start_deg, const std
   return best;
 }
 
+IkResult reach_target(const BodyGeometry& g, const JointAngles& start_deg, const std::string& effector,
+                      const Eigen::Vector3d& target_m, bool clamp, const std::string& origin) {
+  IkResult r = solve_ik(g, start_deg, effector, target_m);
+  if (!r.converged && !clamp)
+    throw InputError(ErrorContext{
+        .file = origin, .key = effector,
+        .value = fmt::format("({:.4g}, {:.4g}, {:.4g}) m", target_m.x(), target_m.y(), target_m.z()),
+        .expected = "a target within reach of the joint limits",
+        .detail = fmt::format("out of reach by {:.3f} m, nearest point ({:.3f}, {:.3f}, {:.3f}) m; --clamp takes the "
+                              "closest reachable pose",
+                              r.residual_m, r.reached.x(), r.reached.y(), r.reached.z())});
+  return r;
+}
+
 std::pair<std::string, Eigen::Vector3d> parse_reach(const std::string& text) {
   const auto eq = text.find('=');
   const std::string name = eq == std::string::npos ? text : text.substr(0, eq);

@@ -36,6 +36,13 @@ Eigen::Vector3d effector_position(const BodyGeometry& g, const JointAngles& angl
 IkResult solve_ik(const BodyGeometry& g, const JointAngles& start_deg, const std::string& effector,
                   const Eigen::Vector3d& target_m, double tolerance_m = 1e-4, int max_iterations = 400);
 
+// solve_ik() for a user's target (`fast manikin ... --reach`), with the rule of the joint limits: a
+// target out of reach within the limits is an InputError, one line naming `origin`, the effector,
+// the target and the distance short (m), unless `clamp`, when the closest reachable pose is returned
+// (not converged; the caller warns).
+IkResult reach_target(const BodyGeometry& g, const JointAngles& start_deg, const std::string& effector,
+                      const Eigen::Vector3d& target_m, bool clamp, const std::string& origin = "--reach");
+
 // Parse "hand_r=0.1,-0.9,1.4" (manikin frame, m); InputError listing the effectors otherwise.
 std::pair<std::string, Eigen::Vector3d> parse_reach(const std::string& text);
 

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include "core/error.hpp"
 
 using namespace fast::manikin;
@@ -59,4 +61,28 @@ TEST(Ik, ReachParsing) {
   EXPECT_THROW(parse_reach("tail=0,0,0"), fast::InputError);
   EXPECT_THROW(parse_reach("hand_r=0,0"), fast::InputError);
   EXPECT_THROW(parse_reach("hand_r=0,a,0"), fast::InputError);
+}
+
+// An out-of-reach target follows the rule of the joint limits: an error unless clamped.
+TEST(Ik, UnreachableTargetIsAnErrorUnlessClamped) {
+  const Eigen::Vector3d far(3.0, -3.0, 1.4);
+  const IkResult nearest = solve_ik(body(), {}, "hand_r", far);
+  try {
+    reach_target(body(), {}, "hand_r", far, false);
+    FAIL() << "an unreachable target was accepted";
+  } catch (const fast::InputError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind("--reach: hand_r = (3, -3, 1.4) m: expected a target within reach of the joint limits", 0), 0u) << m;
+    // the distance short is |target − nearest reachable point|, more than 3 m here
+    EXPECT_NE(m.find(fmt::format("out of reach by {:.3f} m", nearest.residual_m)), std::string::npos) << m;
+    EXPECT_GT(nearest.residual_m, 3.0);
+    EXPECT_EQ(m.find('\n'), std::string::npos);
+  }
+  const IkResult clamped = reach_target(body(), {}, "hand_r", far, true);
+  EXPECT_FALSE(clamped.converged);
+  EXPECT_NEAR(clamped.residual_m, (far - clamped.reached).norm(), 1e-12);
+  expect_within_limits(clamped.angles_deg);
+  // a reachable target is no error without --clamp: the standing palm moved 5 cm forward
+  const Eigen::Vector3d near = effector_position(body(), {}, "hand_r") + Eigen::Vector3d(0.05, 0, 0);
+  EXPECT_TRUE(reach_target(body(), {}, "hand_r", near, false).converged);
 }

@@ -33,7 +33,7 @@ void add_pose_options(CLI::App* c, PoseOptions& o) {
   c->add_option("--pose-file", o.pose_file, "Pose file (TOML: base = \"box\", [joint] dof_deg = angle in deg)");
   c->add_option("--set", o.sets, "Joint angle joint.dof_deg=value, in deg (e.g. shoulder_r.abduction_deg=80); repeatable");
   c->add_option("--reach", o.reach, "IK target effector=x,y,z in m, manikin frame (hand_l, hand_r, foot_l, foot_r, head); repeatable");
-  c->add_flag("--clamp", o.clamp, "Clamp angles beyond a joint limit to the limit (default: error)");
+  c->add_flag("--clamp", o.clamp, "Clamp angles beyond a joint limit to the limit, and take the closest reachable pose for an out-of-reach --reach target (default: error)");
 }
 
 // Apply pose options to a spec: a new base pose clears the explicit angles; then the file, --set, IK.
@@ -53,14 +53,15 @@ void apply_pose(ManikinSpec& spec, const PoseOptions& o) {
   for (const auto& r : o.reach) {
     const auto [effector, target] = parse_reach(r);
     const ManikinModel m = ManikinModel::build(spec);
-    const IkResult ik = solve_ik(m.geometry(), m.angles_deg(), effector, target);
+    // out of reach: an error unless --clamp, like a joint angle beyond its limit
+    const IkResult ik = reach_target(m.geometry(), m.angles_deg(), effector, target, o.clamp);
     spec.angles_deg = ik.angles_deg;
     if (ik.converged)
       fast::log::info("{} reached ({:.4f}, {:.4f}, {:.4f}) m, residual {:.2g} m", effector, ik.reached.x(), ik.reached.y(),
                       ik.reached.z(), ik.residual_m);
     else
-      fast::log::warn("{} target ({:.4f}, {:.4f}, {:.4f}) m is out of reach within the joint limits: nearest point "
-                      "({:.4f}, {:.4f}, {:.4f}) m, residual {:.4f} m",
+      fast::log::warn("{} target ({:.4f}, {:.4f}, {:.4f}) m is out of reach within the joint limits (--clamp): "
+                      "nearest point ({:.4f}, {:.4f}, {:.4f}) m, {:.4f} m short",
                       effector, target.x(), target.y(), target.z(), ik.reached.x(), ik.reached.y(), ik.reached.z(),
                       ik.residual_m);
   }
