@@ -13,6 +13,7 @@
 #include "core/atomic_file.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
+#include "core/file_lock.hpp"
 #include "core/log.hpp"
 #include "core/signals.hpp"
 #include "core/version.hpp"
@@ -278,6 +279,8 @@ void delete_test(const std::filesystem::path& database, const std::string& name,
 
 // --- running --------------------------------------------------------------------------------------
 
+std::filesystem::path runner_lock_file(const std::filesystem::path& test_folder) { return test_folder / "runner.lock"; }
+
 TestRunReport run_test(const std::filesystem::path& database, const std::string& name, const RunOptions& o) {
   RunDatabase db = RunDatabase::open(database);
   const TestRecord t = db.test(name);
@@ -287,6 +290,17 @@ TestRunReport run_test(const std::filesystem::path& database, const std::string&
   const std::filesystem::path folder(t.folder);
   TestRunReport report;
   if (o.threads < 1) throw InputError(ErrorContext{.key = "--threads", .value = std::to_string(o.threads), .expected = ">= 1"});
+  // One runner per test: the lock is held until this function returns and dropped by the kernel if
+  // the runner dies, so a second runner is refused while the first lives, and never by a dead one.
+  const std::filesystem::path lock_file = runner_lock_file(folder);
+  const std::optional<FileLock> lock = FileLock::try_acquire(lock_file);
+  if (!lock) {
+    const long pid = FileLock::holder_pid(lock_file);
+    throw RuntimeError(ErrorContext{
+        .file = lock_file.string(),
+        .detail = fmt::format("test {} is being run by another runner{}; wait for it to finish or stop it (Ctrl-C)",
+                              t.name, pid > 0 ? fmt::format(" (pid {})", pid) : std::string())});
+  }
 
   std::unique_ptr<Executor> local;
   Executor* ex = o.executor;

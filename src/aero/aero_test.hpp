@@ -81,7 +81,13 @@ struct TestRunReport {
   int missing_done_folders = 0;   // complete runs whose folder was deleted (results kept)
 };
 
-// Run every pending (and, on request, failed) run of a test; resumable.
+// The lock file of the runner of the test in `test_folder` (<folder>/runner.lock).
+std::filesystem::path runner_lock_file(const std::filesystem::path& test_folder);
+
+// Run every pending (and, on request, failed) run of a test; resumable. One runner per test at a
+// time: while a runner holds the test's lock (runner_lock_file(), flock(2), released by the kernel
+// when that runner dies, kill -9 included) another run_test() of the test is a RuntimeError naming
+// the holder's PID, before anything is changed.
 TestRunReport run_test(const std::filesystem::path& database, const std::string& name, const RunOptions& options = {});
 
 // (Re)import the results of every complete run whose folder still exists; returns how many rows

@@ -7,10 +7,15 @@
 #include <numbers>
 #include <thread>
 
+#include <csignal>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include "aero/aero_test.hpp"
 #include "aero/fit_plots.hpp"
 #include "core/config.hpp"
 #include "core/error.hpp"
+#include "core/file_lock.hpp"
 #include "core/signals.hpp"
 #include "dynamics/aero_model.hpp"
 #include "shapes.hpp"
@@ -248,4 +253,42 @@ TEST(AeroTest, MissingSolverAndManikinAreClearErrors) {
   EXPECT_THROW(create_test(w.db, s), fast::InputError);  // unknown manikin
   EXPECT_THROW(fit_test(w.db, "x", {}), fast::InputError);  // no complete runs
   EXPECT_THROW(run_test(w.db, "unknown", o), fast::InputError);
+}
+
+// Two runners of one test: the second is refused while the first lives; a runner killed with
+// kill -9 leaves no stale lock, and the next run proceeds (and reruns what the dead one left).
+TEST(AeroTest, OneRunnerPerTestAndNoStaleLockAfterKill) {
+  auto w = workspace("lock");
+  const auto t = create_test(w.db, spec(w, "l"));
+  const auto lock = runner_lock_file(t.record.folder);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    // the first runner, with a solver slow enough to be still running when it is killed
+    ::setenv("FAKE_SLEEP", "60", 1);
+    try {
+      run_test(w.db, "l", options(w));
+    } catch (...) {
+    }
+    ::_exit(0);
+  }
+  // wait until the child runner holds the lock (it writes its PID once it has it)
+  for (int i = 0; i < 500 && FileLock::holder_pid(lock) != child; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_EQ(FileLock::holder_pid(lock), static_cast<long>(child));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // its runs are marked running
+  try {
+    run_test(w.db, "l", options(w));
+    ADD_FAILURE() << "a second runner of the same test was not refused";
+  } catch (const fast::RuntimeError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("test l is being run by another runner (pid " + std::to_string(child) + ")"), std::string::npos) << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos);
+  }
+  ::kill(child, SIGKILL);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  const auto after = run_test(w.db, "l", options(w));
+  EXPECT_EQ(after.summary.succeeded, 5);
+  EXPECT_EQ(count(load_test(w.db, "l"), RunStatus::done), 5);
 }
