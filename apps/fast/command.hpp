@@ -20,6 +20,13 @@ struct Command {
 };
 
 bool register_command(Command c);
+
+// Thrown by a callback to end `fast` with `code` after printing `message` (one line, to stderr, as
+// it is): e.g. 130 after Ctrl-C with runs left to do.
+struct Exit {
+  int code = 1;
+  std::string message;
+};
 const std::vector<Command>& commands();
 
 // Options shared by all commands, set by main before any callback runs.

@@ -84,6 +84,9 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
+  } catch (const cli::Exit& e) {
+    if (!e.message.empty()) std::fprintf(stderr, "%s\n", e.message.c_str());
+    return e.code;
   } catch (const CLI::Success& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {

@@ -281,6 +281,11 @@ void delete_test(const std::filesystem::path& database, const std::string& name,
 
 std::filesystem::path runner_lock_file(const std::filesystem::path& test_folder) { return test_folder / "runner.lock"; }
 
+std::string unsettled_warning(const std::string& label) {
+  return fmt::format("run {}: the coefficients had not settled by the middle of the run; its averages are unreliable "
+                     "(run longer: flow_lengths)", label);
+}
+
 TestRunReport run_test(const std::filesystem::path& database, const std::string& name, const RunOptions& o) {
   RunDatabase db = RunDatabase::open(database);
   const TestRecord t = db.test(name);
@@ -316,8 +321,10 @@ TestRunReport run_test(const std::filesystem::path& database, const std::string&
     const auto dir = run_dir_of(t, r);
     const bool folder_present = std::filesystem::exists(dir / "case.toml");
     if (r.status == RunStatus::done) {
-      if (db.result(r.id)) {
+      if (const auto stored = db.result(r.id)) {
         ++report.skipped_done;
+        // said again on every run of the test, from the stored result, not only when the run ended
+        if (!stored->window_reliable) log::warn("{}", unsettled_warning(r.label));
         if (!std::filesystem::exists(dir)) {
           ++report.missing_done_folders;
           log::warn("run {}: its folder {} was deleted; the imported results are kept in the database", r.label, dir.string());
@@ -388,9 +395,7 @@ TestRunReport run_test(const std::filesystem::path& database, const std::string&
       try {
         RunAnalysis a = analyse_run(j.run_dir, settings.averaging);
         a.record.run_id = j.id;
-        if (!a.window.reliable)
-          log::warn("run {}: the coefficients had not settled by the middle of the run; its averages are unreliable "
-                    "(run longer: flow_lengths)", j.label);
+        if (!a.window.reliable) log::warn("{}", unsettled_warning(j.label));
         db.import_result(a.record);
         db.mark_done(j.id, r.wall_s, solver_version_of(j.run_dir));
       } catch (const Error& e) {
@@ -427,6 +432,7 @@ int import_results(const std::filesystem::path& database, const std::string& nam
     }
     RunAnalysis a = analyse_run(dir, opts);
     a.record.run_id = r.id;
+    if (!a.window.reliable) log::warn("{}", unsettled_warning(r.label));
     if (db.import_result(a.record)) ++changed;
   }
   return changed;

@@ -88,7 +88,12 @@ std::filesystem::path runner_lock_file(const std::filesystem::path& test_folder)
 // time: while a runner holds the test's lock (runner_lock_file(), flock(2), released by the kernel
 // when that runner dies, kill -9 included) another run_test() of the test is a RuntimeError naming
 // the holder's PID, before anything is changed.
+// A complete run whose stored averages are unreliable (the coefficients had not settled) is warned
+// about again on every call, from its stored result.
 TestRunReport run_test(const std::filesystem::path& database, const std::string& name, const RunOptions& options = {});
+
+// The warning for a run whose coefficients had not settled (its averages are unreliable), one line.
+std::string unsettled_warning(const std::string& label);
 
 // (Re)import the results of every complete run whose folder still exists; returns how many rows
 // changed (0 when nothing changed since the last import).

@@ -7,9 +7,12 @@ namespace fast {
 
 namespace {
 std::atomic<int> stop_flag{0};
+std::atomic<int> first_signal{0};
 std::atomic<bool> installed{false};
 
 extern "C" void on_stop_signal(int sig) {
+  int none = 0;
+  first_signal.compare_exchange_strong(none, sig);
   if (stop_flag.fetch_add(1) >= 1) {
     // Second signal: give up at once with the default action.
     std::signal(sig, SIG_DFL);
@@ -29,7 +32,15 @@ void install_stop_handlers() {
 }
 
 bool stop_requested() { return stop_flag.load() > 0; }
+int stop_signal() { return first_signal.load(); }
 void request_stop() { stop_flag = 1; }
-void clear_stop_request() { stop_flag = 0; }
+void clear_stop_request() {
+  stop_flag = 0;
+  first_signal = 0;
+}
+int interrupted_exit_code() {
+  const int sig = stop_signal();
+  return 128 + (sig > 0 ? sig : SIGINT);
+}
 
 }  // namespace fast

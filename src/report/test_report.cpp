@@ -238,6 +238,12 @@ TestReport write_test_report(const fs::path& database, const std::string& test, 
     out.notes.push_back("failed runs: " + why);
   }
   if (pending > 0) out.notes.push_back(fmt::format("{} runs are not complete; run `fast aero test run {}` to finish them", pending, t.name));
+  // runs whose averages are unreliable, from their stored results (warned when they ended, and again here)
+  for (const auto& r : res.runs)
+    if (auto it = res.results.find(r.id); it != res.results.end() && !it->second.window_reliable) {
+      out.notes.push_back(aero::unsettled_warning(r.label));
+      log::warn("{}", aero::unsettled_warning(r.label));
+    }
 
   // --- coefficients and fits -----------------------------------------------------------------
   std::optional<aero::FitSet> fits;

@@ -292,3 +292,28 @@ TEST(AeroTest, OneRunnerPerTestAndNoStaleLockAfterKill) {
   EXPECT_EQ(after.summary.succeeded, 5);
   EXPECT_EQ(count(load_test(w.db, "l"), RunStatus::done), 5);
 }
+
+// The "not settled" warning of a run comes from its stored result: a later `run` of the test (a
+// resumed test) repeats it for a complete run, not only the run that computed it.
+TEST(AeroTest, UnsettledWarningRepeatedFromTheStoredResult) {
+  auto w = workspace("unsettled");
+  const auto t = create_test(w.db, spec(w, "u"));
+  ASSERT_EQ(run_test(w.db, "u", options(w)).summary.succeeded, 5);
+  // the stored averages of one run marked unreliable, as the analysis of an unsettled run stores them
+  {
+    RunDatabase db = RunDatabase::open(w.db);
+    const RunRecord r = db.runs(t.record.id).front();
+    auto stored = db.result(r.id);
+    ASSERT_TRUE(stored.has_value());
+    stored->window_reliable = false;
+    db.import_result(*stored);
+  }
+  const std::string label = load_test(w.db, "u").runs.front().label;
+  testing::internal::CaptureStderr();
+  const auto again = run_test(w.db, "u", options(w));
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(again.skipped_done, 5);
+  EXPECT_NE(err.find("run " + label + ": the coefficients had not settled"), std::string::npos) << err;
+  // only that run
+  EXPECT_EQ(err.find("had not settled"), err.rfind("had not settled")) << err;
+}

@@ -10,6 +10,11 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
+
+#include <csignal>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "../aero/shapes.hpp"
 
@@ -156,4 +161,41 @@ TEST(AeroCli, BadInputExitsTwoWithOneLineAndWritesNothing) {
   const Result r = run(dir, "--db fast.db aero test list");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out.find("wide"), std::string::npos) << r.out;
+}
+
+// Ctrl-C during `fast aero test run`: every run is complete or resumable, but the command did not
+// finish its work: exit 130 (128 + SIGINT) and a line saying how many runs remain.
+TEST(AeroCli, InterruptedRunExits130AndSaysHowManyRunsRemain) {
+  const fs::path dir = aero_test::scratch("cli-int");
+  write_box_configuration(dir);
+  const fs::path solver = aero_test::write_fake_solver(dir / "bin", 1.0);
+  ASSERT_EQ(run(dir, "--db fast.db aero test create t5 --manikin box.toml --alpha 90:130:10 --beta 0 --speed 40 --re 1e5").code, 0);
+  const std::string out = (dir / "int-out.txt").string(), err = (dir / "int-err.txt").string();
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    if (::chdir(dir.c_str()) != 0) ::_exit(120);
+    ::setenv("FAKE_SLEEP", "60", 1);
+    if (!std::freopen(out.c_str(), "w", stdout) || !std::freopen(err.c_str(), "w", stderr)) ::_exit(121);
+    const std::string sv = solver.string();
+    ::execl(FAST_BINARY, FAST_BINARY, "--db", "fast.db", "aero", "test", "run", "t5", "--jobs", "2", "--solver", sv.c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(122);
+  }
+  // wait until the solvers run (their logs exist), then Ctrl-C
+  auto started = [&] {
+    int n = 0;
+    for (const auto& e : fs::directory_iterator(dir / "aero" / "t5" / "runs")) n += fs::exists(e.path() / "solver.log");
+    return n;
+  };
+  for (int i = 0; i < 500 && started() < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  EXPECT_EQ(WEXITSTATUS(status), 130) << slurp(err);
+  // two interrupted, three never started: all five remain
+  EXPECT_NE(slurp(err).find("interrupted: 5 run(s) of test t5 remain (2 interrupted, 3 not started)"), std::string::npos)
+      << slurp(err);
 }

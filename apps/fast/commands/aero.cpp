@@ -16,6 +16,7 @@
 #include "aero/fit_plots.hpp"
 #include "command.hpp"
 #include "core/error.hpp"
+#include "core/signals.hpp"
 #include "core/log.hpp"
 
 namespace {
@@ -134,9 +135,14 @@ void setup(CLI::App& root) {
       std::printf("test %s: %d run(s) done, %d failed, %d interrupted, %d not started; %d already complete, %d failed before\n",
                   name->c_str(), r.summary.succeeded, r.summary.failed, r.summary.interrupted, r.summary.not_started,
                   r.skipped_done, r.skipped_failed);
-      if (r.summary.interrupted + r.summary.not_started > 0)
-        std::printf("  interrupted: run `fast aero test run %s` again to continue\n", name->c_str());
+      const int remaining = r.summary.interrupted + r.summary.not_started;
       if (r.summary.failed > 0) throw fast::RuntimeError(fmt::format("{} run(s) of test {} failed (fast aero test show {})", r.summary.failed, *name, *name));
+      // stopped (Ctrl-C) with runs left: not a success; 130 after SIGINT
+      if (remaining > 0)
+        throw fast::cli::Exit{fast::stop_requested() ? fast::interrupted_exit_code() : 1,
+                              fmt::format("interrupted: {} run(s) of test {} remain ({} interrupted, {} not started); "
+                                          "run `fast aero test run {}` again to continue",
+                                          remaining, *name, r.summary.interrupted, r.summary.not_started, *name)};
     });
   }
   // show

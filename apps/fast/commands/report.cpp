@@ -6,7 +6,9 @@
 #include <memory>
 
 #include "command.hpp"
+#include "core/error.hpp"
 #include "core/log.hpp"
+#include "core/signals.hpp"
 #include "report/demo.hpp"
 #include "report/test_report.hpp"
 
@@ -71,7 +73,14 @@ void setup_demo(CLI::App& root) {
     fast::report::DemoOptions d = *o;
     d.out_dir = *out;
     d.solver = solver_beside_fast();
-    auto s = fast::report::run_demo(d);
+    nlohmann::json s;
+    try {
+      s = fast::report::run_demo(d);
+    } catch (const fast::RuntimeError& e) {
+      // stopped by Ctrl-C: every run is complete or resumable, but the demo is not done (130)
+      if (fast::stop_requested()) throw fast::cli::Exit{fast::interrupted_exit_code(), std::string("error: ") + e.what()};
+      throw;
+    }
     std::printf("%s", fast::report::format_demo_summary(s).c_str());
   });
 }
