@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <csignal>
 #include <cstdlib>
@@ -221,7 +222,21 @@ RunnerSummary run_jobs(Executor& ex, const std::vector<Job>& jobs, const RunnerC
       if (ex.running() == 0) break;
     }
     while (!stopping && next < jobs.size() && static_cast<int>(ex.running()) < ex.slots()) {
-      const Job& j = jobs[next++];
+      Job j = jobs[next++];
+      // Fewer runs left than idle slots (the last runs): the threads of the slots that would stay
+      // idle go to this run (the first of them takes the spare; the others keep their own).
+      {
+        int in_use = 0;
+        for (const auto& [id, a] : active) in_use += std::max(a.first.threads, 1);
+        const int base = std::max(j.threads, 1);
+        const int idle = ex.slots() * base - in_use;
+        const int left = static_cast<int>(jobs.size() - next) + 1;  // this one included
+        if (left * base < idle) {
+          j.threads = idle - (left - 1) * base;
+          log::debug("run {}: {} thread(s), the idle slots' too ({} run(s) left for {} slot(s))", j.label, j.threads, left,
+                     ex.slots());
+        }
+      }
       if (cb.on_start) cb.on_start(j);
       try {
         ex.start(j);

@@ -118,6 +118,9 @@ struct RunnerOptions {
 };
 
 // Run every job through `executor`. Stops early on fast::stop_requested().
+// Threads: each job runs with its own `threads`, except when fewer jobs are left than idle slots
+// (the last runs of a set): the job then started also gets the threads of the slots that would stay
+// idle, so the slots' threads (slots × threads) stay in use; e.g. a job alone gets all of them.
 RunnerSummary run_jobs(Executor& executor, const std::vector<Job>& jobs, const RunnerCallbacks& callbacks,
                        const RunnerOptions& options = {});
 

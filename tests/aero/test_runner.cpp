@@ -1,6 +1,7 @@
 // The local executor and the job loop, with a fake solver script.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <thread>
 
@@ -92,4 +93,61 @@ TEST(Runner, MissingSolverAndProgressText) {
   EXPECT_NE(s.find("2/4 runs done"), std::string::npos) << s;
   EXPECT_NE(s.find("50% ETA 0:10"), std::string::npos) << s;
   EXPECT_NE(s.find("test ETA 0:24"), std::string::npos) << s;
+}
+
+namespace {
+// An executor that records the threads each job is started with; jobs end in the order they
+// started, one per wait_one().
+class RecordingExecutor final : public Executor {
+ public:
+  explicit RecordingExecutor(int slots) : slots_(slots) {}
+  std::string name() const override { return "recording"; }
+  int slots() const override { return slots_; }
+  std::size_t running() const override { return running_.size(); }
+  void start(const Job& job) override {
+    threads[job.id] = job.threads;
+    running_.push_back(job.id);
+    in_use += job.threads;
+    peak_in_use = std::max(peak_in_use, in_use);
+  }
+  std::optional<JobResult> wait_one(double) override {
+    if (running_.empty()) return std::nullopt;
+    const std::int64_t id = running_.front();
+    running_.erase(running_.begin());
+    in_use -= threads[id];
+    return JobResult{.id = id, .succeeded = true, .exit_code = 0};
+  }
+  void interrupt_all() override {}
+  std::map<std::int64_t, int> threads;
+  int in_use = 0, peak_in_use = 0;
+
+ private:
+  int slots_;
+  std::vector<std::int64_t> running_;
+};
+}  // namespace
+
+// A run alone (fewer runs left than slots) gets the threads of the idle slots: all of them.
+TEST(Runner, ALoneRunGetsTheThreadsOfTheIdleSlots) {
+  auto dir = aero_test::scratch("runner-threads");
+  RecordingExecutor ex(3);
+  auto one = make_jobs(dir, 1);  // 2 threads per run
+  EXPECT_EQ(run_jobs(ex, one, {}, {.poll_s = 0.001}).succeeded, 1);
+  EXPECT_EQ(ex.threads.at(1), 3 * 2);  // 3 slots × 2 threads
+}
+
+// Two runs for four slots of 2 threads: the 8 threads are shared (6 + 2), never more than 8 in use;
+// with as many runs as slots, each keeps its own 2.
+TEST(Runner, FewerRunsThanSlotsShareTheIdleThreads) {
+  auto dir = aero_test::scratch("runner-threads2");
+  RecordingExecutor ex(4);
+  auto two = make_jobs(dir, 2);
+  EXPECT_EQ(run_jobs(ex, two, {}, {.poll_s = 0.001}).succeeded, 2);
+  EXPECT_EQ(ex.threads.at(1) + ex.threads.at(2), 8);
+  EXPECT_EQ(ex.threads.at(2), 2);
+  EXPECT_LE(ex.peak_in_use, 8);
+  RecordingExecutor full(4);
+  auto four = make_jobs(dir, 4);
+  EXPECT_EQ(run_jobs(full, four, {}, {.poll_s = 0.001}).succeeded, 4);
+  for (const auto& [id, n] : full.threads) EXPECT_EQ(n, 2) << id;
 }
