@@ -1,6 +1,8 @@
 #include "core/atomic_file.hpp"
 
 #include <cerrno>
+#include <chrono>
+#include <csignal>
 #include <cstring>
 #include <fcntl.h>
 #include <sstream>
@@ -80,6 +82,28 @@ void AtomicWriter::commit() {
   }
   rename_into_place(tmp_, path_);
   committed_ = true;
+}
+
+int remove_stale_temporaries(const std::filesystem::path& folder, double min_age_s) {
+  int removed = 0;
+  std::error_code ec;
+  const auto now = std::filesystem::file_time_type::clock::now();
+  for (std::filesystem::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    const auto dot = name.rfind(".tmp.");
+    if (dot == std::string::npos || dot == 0) continue;
+    const std::string digits = name.substr(dot + 5);
+    if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(digits));
+    if (pid <= 0 || pid == ::getpid()) continue;
+    if (::kill(pid, 0) == 0 || errno != ESRCH) continue;  // alive (or not ours to signal): keep
+    std::error_code e2;
+    if (!it->is_regular_file(e2)) continue;
+    const auto mtime = std::filesystem::last_write_time(it->path(), e2);
+    if (e2 || std::chrono::duration<double>(now - mtime).count() < min_age_s) continue;
+    if (std::filesystem::remove(it->path(), e2)) ++removed;
+  }
+  return removed;
 }
 
 std::string read_file(const std::filesystem::path& path) {

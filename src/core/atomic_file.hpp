@@ -32,6 +32,12 @@ class AtomicWriter {
   bool committed_ = false;
 };
 
+// Remove the temporaries "<name>.tmp.<pid>" that writers killed before their commit (kill -9, a
+// crash) left in `folder`: those whose process no longer exists on this machine and that were not
+// modified for `min_age_s` seconds (a writer on another machine sharing the folder keeps its file
+// fresh while it writes). Returns how many were removed; errors are ignored (best effort).
+int remove_stale_temporaries(const std::filesystem::path& folder, double min_age_s = 60);
+
 // Read a whole file; InputError naming the file when it cannot be read.
 std::string read_file(const std::filesystem::path& path);
 

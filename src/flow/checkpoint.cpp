@@ -14,33 +14,61 @@ namespace fast::flow {
 namespace {
 
 constexpr char magic[8] = {'F', 'A', 'S', 'T', 'F', 'L', 'W', '1'};
-constexpr std::uint32_t version = 2;        // written
-constexpr std::uint32_t oldest_version = 1;  // still read (no statistics block)
+constexpr std::uint32_t version = 3;           // written
+constexpr std::uint32_t oldest_version = 1;    // still read (no statistics block)
+constexpr std::uint32_t first_checksummed = 3;  // versions before it carry no checksum
+constexpr std::streamoff checksum_offset = 12;  // after the magic and the version
 
-template <class T>
-void put(std::ostream& o, const T& v) {
-  o.write(reinterpret_cast<const char*>(&v), sizeof(T));
-}
-template <class T>
-void put_array(std::ostream& o, const T* p, std::size_t n) {
-  o.write(reinterpret_cast<const char*>(p), static_cast<std::streamsize>(n * sizeof(T)));
-}
+// 64-bit FNV-1a over the bytes after the checksum field.
+struct Fnv1a {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  void add(const void* data, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(data);
+    std::uint64_t x = h;
+    for (std::size_t i = 0; i < n; ++i) x = (x ^ b[i]) * 0x100000001b3ull;
+    h = x;
+  }
+};
+
+struct Writer {
+  std::ostream& o;
+  Fnv1a sum;
+  template <class T>
+  void put(const T& v) {
+    put_array(&v, 1);
+  }
+  template <class T>
+  void put_array(const T* p, std::size_t n) {
+    o.write(reinterpret_cast<const char*>(p), static_cast<std::streamsize>(n * sizeof(T)));
+    sum.add(p, n * sizeof(T));
+  }
+};
 
 struct Reader {
   std::ifstream in;
   std::filesystem::path file;
   std::uint32_t version = 0;
+  std::uint64_t stored_sum = 0;
+  Fnv1a sum;            // of what was read after the checksum field
+  bool summing = false;
   template <class T>
   T get() {
     T v{};
-    in.read(reinterpret_cast<char*>(&v), sizeof(T));
-    if (!in) fail("truncated file");
+    get_array(&v, 1);
     return v;
   }
   template <class T>
   void get_array(T* p, std::size_t n) {
     in.read(reinterpret_cast<char*>(p), static_cast<std::streamsize>(n * sizeof(T)));
-    if (!in) fail("truncated file");
+    if (!in) fail(version >= first_checksummed ? "checksum mismatch: the file is corrupt or truncated" : "truncated file");
+    if (summing) sum.add(p, n * sizeof(T));
+  }
+  // After the last field: nothing may follow, and (version 3 on) the checksum must match.
+  void verify_end() {
+    if (in.peek() != std::char_traits<char>::eof())
+      fail(version >= first_checksummed ? "checksum mismatch: the file is corrupt or truncated"
+                                        : "unexpected bytes after the end of the checkpoint");
+    if (version >= first_checksummed && sum.h != stored_sum) fail("checksum mismatch: the file is corrupt or truncated");
   }
   [[noreturn]] void fail(const std::string& why) {
     throw InputError(ErrorContext{.file = file.string(), .expected = "a fast-flow checkpoint of this case's grid",
@@ -60,6 +88,10 @@ Reader open_checked(const std::filesystem::path& file, const FlowSolver& s) {
     r.fail(fmt::format("unsupported checkpoint version {} (this build reads versions {} to {})", v, oldest_version,
                        version));
   r.version = v;
+  if (v >= first_checksummed) {
+    r.stored_sum = r.get<std::uint64_t>();
+    r.summing = true;
+  }
   const auto& g = s.grid();
   int n[3];
   for (int d = 0; d < 3; ++d) n[d] = r.get<std::int32_t>();
@@ -82,35 +114,42 @@ Reader open_checked(const std::filesystem::path& file, const FlowSolver& s) {
 }  // namespace
 
 void write_checkpoint(const std::filesystem::path& file, const FlowSolver& s, const FieldStatistics* stats) {
-  AtomicWriter w(file, std::ios::out | std::ios::binary);
-  auto& o = w.stream();
+  // temporaries of writers killed before their commit (kill -9 of fast-flow) are full-size copies
+  remove_stale_temporaries(file.has_parent_path() ? file.parent_path() : std::filesystem::path("."));
+  AtomicWriter aw(file, std::ios::out | std::ios::binary);
+  auto& o = aw.stream();
   const auto& g = s.grid();
   o.write(magic, 8);
-  put(o, version);
-  for (int d = 0; d < 3; ++d) put(o, static_cast<std::int32_t>(g.n(d)));
-  put(o, static_cast<std::int32_t>(s.state().p.ghosts()));
-  for (int d = 0; d < 3; ++d) put_array(o, g.axes[d].faces.data(), g.axes[d].faces.size());
+  o.write(reinterpret_cast<const char*>(&version), sizeof version);
+  const std::uint64_t placeholder = 0;
+  o.write(reinterpret_cast<const char*>(&placeholder), sizeof placeholder);  // the checksum, written last
+  Writer w{o};
+  for (int d = 0; d < 3; ++d) w.put(static_cast<std::int32_t>(g.n(d)));
+  w.put(static_cast<std::int32_t>(s.state().p.ghosts()));
+  for (int d = 0; d < 3; ++d) w.put_array(g.axes[d].faces.data(), g.axes[d].faces.size());
   const auto& st = s.state();
-  put(o, static_cast<std::int64_t>(st.step));
-  put(o, st.time);
-  put(o, st.dt);
-  for (int d = 0; d < 3; ++d) put_array(o, st.u[d].storage().data(), st.u[d].storage().size());
-  put_array(o, st.p.storage().data(), st.p.storage().size());
+  w.put(static_cast<std::int64_t>(st.step));
+  w.put(st.time);
+  w.put(st.dt);
+  for (int d = 0; d < 3; ++d) w.put_array(st.u[d].storage().data(), st.u[d].storage().size());
+  w.put_array(st.p.storage().data(), st.p.storage().size());
   // the time-averaging sums (version 2)
   const bool with_stats = stats && stats->enabled();
-  put(o, static_cast<std::uint8_t>(with_stats ? 1 : 0));
+  w.put(static_cast<std::uint8_t>(with_stats ? 1 : 0));
   if (with_stats) {
     const MomentSums& m = stats->sums();
-    put(o, static_cast<std::int32_t>(moment_count));
-    put(o, static_cast<std::int64_t>(m.sum[0].size()));
-    put(o, static_cast<std::int64_t>(m.samples));
-    put(o, m.weight);
-    put(o, m.last_time);
-    put(o, static_cast<std::uint8_t>(m.started ? 1 : 0));
-    for (const auto& v : m.sum) put_array(o, v.data(), v.size());
+    w.put(static_cast<std::int32_t>(moment_count));
+    w.put(static_cast<std::int64_t>(m.sum[0].size()));
+    w.put(static_cast<std::int64_t>(m.samples));
+    w.put(m.weight);
+    w.put(m.last_time);
+    w.put(static_cast<std::uint8_t>(m.started ? 1 : 0));
+    for (const auto& v : m.sum) w.put_array(v.data(), v.size());
   }
+  o.seekp(checksum_offset);
+  o.write(reinterpret_cast<const char*>(&w.sum.h), sizeof w.sum.h);
   if (!o) throw RuntimeError(fmt::format("cannot write checkpoint {}", file.string()));
-  w.commit();
+  aw.commit();
 }
 
 void check_checkpoint(const std::filesystem::path& file, const FlowSolver& s) { open_checked(file, s); }
@@ -147,6 +186,7 @@ void read_checkpoint(const std::filesystem::path& file, FlowSolver& s, FieldStat
       r.get_array(v.data(), v.size());
     }
   }
+  r.verify_end();  // everything read and checked before the state changes
   for (int c = 0; c < 4; ++c) {
     Field& f = c < 3 ? st.u[c] : st.p;
     std::copy(data[c].begin(), data[c].end(), f.storage().begin());

@@ -1,13 +1,20 @@
 #pragma once
 // Checkpoints of the flow state: binary, written atomically, read back bit for bit.
 //
-// Layout (little-endian, native doubles): magic "FASTFLW1", u32 format version, i32 nx, ny, nz,
+// Layout (little-endian, native doubles): magic "FASTFLW1", u32 format version, [u64 checksum,
+// version 3 on], i32 nx, ny, nz,
 // i32 ghosts, the face coordinates of the three axes (nx+1, ny+1, nz+1 doubles), i64 step,
 // double time, double dt, then the stored values (ghosts included) of u, v, w, p.
 // Version 2 appends the time-averaging sums (field_statistics.hpp): u8 present; when 1: i32 number
 // of moments, i64 cells, i64 samples, double weight, double last_time, u8 started, then the sums
 // (cells doubles per moment, in Moment order). Version 1 files (no sums) are still read: the
 // averages then start afresh at the restart time (a warning says so).
+// Version 3 (written now) puts a u64 checksum right after the version (64-bit FNV-1a of every byte
+// after it); read_checkpoint() verifies it, and that nothing follows the last field, before changing
+// anything: "<file>: ... (checksum mismatch: the file is corrupt or truncated)". Versions 1 and 2
+// (no checksum) are still read.
+// write_checkpoint() first removes the stale temporaries of writers that were killed before their
+// commit (remove_stale_temporaries(), core/atomic_file.hpp) from the checkpoint's folder.
 // A checkpoint of a different grid (sizes or any face coordinate) is rejected with InputError
 // before anything is changed.
 
