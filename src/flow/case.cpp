@@ -1,6 +1,9 @@
 #include "flow/case.hpp"
 
+#include <unistd.h>
+
 #include <cmath>
+#include <fstream>
 #include <fmt/format.h>
 #include <random>
 
@@ -132,6 +135,27 @@ std::vector<Probe> read_probes(const Section& root, const Grid& g) {
 
 }  // namespace
 
+std::size_t estimated_solver_bytes(const Grid& g) {
+  const double with_ghosts = static_cast<double>(g.n(0) + 2) * (g.n(1) + 2) * (g.n(2) + 2);
+  const double interior = static_cast<double>(g.n(0)) * g.n(1) * g.n(2);
+  constexpr int fields = 3 * 3 + 3;  // u, rhs, u_next (3 components each); p, nu_eff, nu_t
+  constexpr int poisson_arrays = 2;  // workspace and buffer
+  return static_cast<std::size_t>((fields * with_ghosts + poisson_arrays * interior) * sizeof(double));
+}
+
+std::size_t machine_memory_bytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  std::size_t bytes = pages > 0 && page > 0 ? static_cast<std::size_t>(pages) * static_cast<std::size_t>(page) : 0;
+  // a container's limit (cgroup v2), when one is set
+  std::ifstream limit("/sys/fs/cgroup/memory.max");
+  std::string text;
+  if (limit >> text && !text.empty() && text.find_first_not_of("0123456789") == std::string::npos) {
+    const std::size_t l = std::stoull(text);
+    if (l > 0 && (bytes == 0 || l < bytes)) bytes = l;
+  }
+  return bytes;
+}
+
 FlowCase read_case(const Config& cfg) {
   FlowCase c;
   const Section root = cfg.root();
@@ -164,6 +188,14 @@ FlowCase read_case(const Config& cfg) {
       s.fail("type", "at least 2 cells in a bounded direction");
   }
   c.grid = Grid(axes);
+  // a grid that cannot fit: refused now, not by std::bad_alloc after "grid: N cells"
+  if (const std::size_t need = estimated_solver_bytes(c.grid), have = machine_memory_bytes(); have > 0 && need > have)
+    throw InputError(ErrorContext{
+        .file = cfg.origin(), .key = "grid",
+        .value = fmt::format("{} x {} x {} = {} cells", c.grid.n(0), c.grid.n(1), c.grid.n(2), c.grid.cells()),
+        .expected = "a grid that fits in this machine's memory",
+        .detail = fmt::format("the solver needs about {:.1f} GB ({:.0f} bytes per cell), the machine has {:.1f} GB",
+                              need / 1e9, static_cast<double>(need) / static_cast<double>(c.grid.cells()), have / 1e9)});
 
   // mass balance: without an outflow face the prescribed boundary fluxes must cancel
   if (!c.boundaries.has_outflow()) {

@@ -88,7 +88,18 @@ struct FlowCase {
   StatisticsSpec statistics; // [statistics] (field_statistics.hpp; disabled when absent)
 };
 
-// Read and validate a case; cfg.finish() is called (unknown keys are errors).
+// Bytes the solver will allocate for a grid, estimated before anything is allocated: the fields
+// FlowSolver::bytes_allocated() counts (3 velocity components × 3 copies, pressure, effective and
+// subgrid viscosity: 12 fields of (nx+2)(ny+2)(nz+2) doubles, one ghost layer) plus the Poisson
+// solver's workspace and buffer (2 × nx ny nz doubles). Bodies, statistics and outputs add more.
+std::size_t estimated_solver_bytes(const Grid& g);
+// Memory of this machine, bytes: the physical memory, or the cgroup limit (memory.max) when smaller;
+// 0 when unknown.
+std::size_t machine_memory_bytes();
+
+// Read and validate a case; cfg.finish() is called (unknown keys are errors). A grid whose
+// estimated_solver_bytes() exceed machine_memory_bytes() is an InputError giving both, before any
+// field is allocated.
 FlowCase read_case(const Config& cfg);
 // Convenience: from a file with --set overrides.
 FlowCase read_case_file(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});

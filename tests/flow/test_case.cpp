@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <fmt/format.h>
 #include <string>
 
 #include "core/error.hpp"
@@ -216,4 +218,32 @@ TEST(Case, ChannelInitialConditionNeedsWallsInY) {
   EXPECT_NE(error_of(t).find("channel"), std::string::npos) << error_of(t);
   EXPECT_NE(error_of(channel_case, {"initial.perturbation=-1.0"}), "");
   EXPECT_NE(error_of(channel_case + "friction_velocity_m_s = 1.0\n"), "");  // a key of [time]: unknown
+}
+
+// The estimate counts the fields the solver allocates (FlowSolver::bytes_allocated()) plus the
+// Poisson workspace and buffer, 2 nx ny nz doubles.
+TEST(Case, MemoryEstimateCountsTheSolversFields) {
+  const FlowCase c = read(base);
+  FlowSolver s(c.grid, c.boundaries, c.solver);
+  const std::size_t poisson = 2 * sizeof(double) * static_cast<std::size_t>(c.grid.cells());
+  EXPECT_EQ(estimated_solver_bytes(c.grid), s.bytes_allocated() + poisson);
+}
+
+// 10^9 cells: refused by the case reader with the estimate and the machine's memory, at once and
+// without allocating the fields (before: std::bad_alloc after "grid: 1000000000 cells").
+TEST(Case, GridBeyondTheMachineMemoryIsRefusedBeforeAllocating) {
+  // 12 fields of 1002³ doubles and 2 × 10⁹ doubles of Poisson arrays: 112.6 GB
+  const double need = (12.0 * 1002.0 * 1002.0 * 1002.0 + 2e9) * 8.0;
+  if (static_cast<double>(machine_memory_bytes()) >= need) GTEST_SKIP() << "this machine has the memory for 10^9 cells";
+  ASSERT_GT(machine_memory_bytes(), 0u);
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string e = error_of(base, {"grid.x.cells=1000", "grid.y.cells=1000", "grid.z.cells=1000"});
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(s, 1.0);
+  EXPECT_EQ(e.rfind("case.toml: grid = 1000 x 1000 x 1000 = 1000000000 cells: expected a grid that fits in this "
+                    "machine's memory (the solver needs about " + fmt::format("{:.1f}", need / 1e9) + " GB",
+                    0),
+            0u)
+      << e;
+  EXPECT_NE(e.find(fmt::format("the machine has {:.1f} GB", machine_memory_bytes() / 1e9)), std::string::npos) << e;
 }
