@@ -306,7 +306,8 @@ TEST(AeroTest, UnsettledWarningRepeatedFromTheStoredResult) {
     auto stored = db.result(r.id);
     ASSERT_TRUE(stored.has_value());
     stored->window_reliable = false;
-    db.import_result(*stored);
+    stored->digest += "+unsettled";  // import_result() skips a record whose digest it has
+    ASSERT_TRUE(db.import_result(*stored));
   }
   const std::string label = load_test(w.db, "u").runs.front().label;
   testing::internal::CaptureStderr();
