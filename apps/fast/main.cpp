@@ -33,12 +33,12 @@ GlobalOptions& global_options() {
 
 namespace {
 // Every numeric option of `app` and its subcommands refuses NaN and infinities ("nan", "inf",
-// "1e999"), which CLI11 would otherwise convert: "error: --speed: 'nan' is not a finite number".
+// "1e999", beyond a double), which CLI11 would otherwise convert: "error: --speed: 'nan' is not a finite number".
 void refuse_non_finite(CLI::App& app) {
   const CLI::Validator finite(
       [](std::string& s) -> std::string {
         char* end = nullptr;
-        const long double v = std::strtold(s.c_str(), &end);
+        const double v = std::strtod(s.c_str(), &end);  // as a double: "1e999" is inf
         if (end != s.c_str() && *end == '\0' && !std::isfinite(v)) return "'" + s + "' is not a finite number";
         return {};
       },

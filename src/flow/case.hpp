@@ -90,7 +90,8 @@ struct FlowCase {
 
 // Bytes the solver will allocate for a grid, estimated before anything is allocated: the fields
 // FlowSolver::bytes_allocated() counts (3 velocity components × 3 copies, pressure, effective and
-// subgrid viscosity: 12 fields of (nx+2)(ny+2)(nz+2) doubles, one ghost layer) plus the Poisson
+// subgrid viscosity, the last two allocated with a subgrid model: 12 fields of (nx+2)(ny+2)(nz+2)
+// doubles, one ghost layer) plus the Poisson
 // solver's workspace and buffer (2 × nx ny nz doubles). Bodies, statistics and outputs add more.
 std::size_t estimated_solver_bytes(const Grid& g);
 // Memory of this machine, bytes: the physical memory, or the cgroup limit (memory.max) when smaller;

@@ -221,12 +221,15 @@ TEST(Case, ChannelInitialConditionNeedsWallsInY) {
 }
 
 // The estimate counts the fields the solver allocates (FlowSolver::bytes_allocated()) plus the
-// Poisson workspace and buffer, 2 nx ny nz doubles.
+// Poisson workspace and buffer, 2 nx ny nz doubles. Without a subgrid model the solver leaves its
+// two viscosity fields empty; the estimate (made before [les] is read) counts them anyway.
 TEST(Case, MemoryEstimateCountsTheSolversFields) {
   const FlowCase c = read(base);
   FlowSolver s(c.grid, c.boundaries, c.solver);
   const std::size_t poisson = 2 * sizeof(double) * static_cast<std::size_t>(c.grid.cells());
-  EXPECT_EQ(estimated_solver_bytes(c.grid), s.bytes_allocated() + poisson);
+  const std::size_t field = sizeof(double) * (8 + 2) * (8 + 2) * (1 + 2);  // one field, one ghost layer
+  EXPECT_EQ(s.bytes_allocated(), 10 * field);  // u, rhs, u_next (3 components each), p
+  EXPECT_EQ(estimated_solver_bytes(c.grid), s.bytes_allocated() + 2 * field + poisson);
 }
 
 // 10^9 cells: refused by the case reader with the estimate and the machine's memory, at once and

@@ -68,13 +68,14 @@ TEST(Checkpoint, RoundTripIsExactAndErrorsLeaveTheStateAlone) {
 }
 
 namespace {
-FlowSolver filled_solver() {
+// A checkpoint of a 4 x 5 x 6 solver with non-zero velocities, written to `file`.
+void write_filled(const fs::path& file) {
   FlowSolver a(grid(4), BoundarySet{}, SolverSettings{});
   double x = 0.3;
   for (int c = 0; c < 3; ++c)
     for (double& v : a.state().u[c].storage()) v = (x = std::fmod(x * 7.31 + 0.123, 1.0)) - 0.5;
   a.state().step = 7;
-  return a;
+  write_checkpoint(file, a);
 }
 std::string message_of_read(const fs::path& file) {
   FlowSolver b(grid(4), BoundarySet{}, SolverSettings{});
@@ -92,7 +93,7 @@ std::string message_of_read(const fs::path& file) {
 // file, the state untouched.
 TEST(Checkpoint, ChecksumRefusesAFlippedBitAndTruncation) {
   const fs::path file = fs::temp_directory_path() / ("fast_flow_test_checksum_" + std::to_string(::getpid()) + ".bin");
-  write_checkpoint(file, filled_solver());
+  write_filled(file);
   const std::string good = fast::read_file(file);
   EXPECT_EQ(message_of_read(file), "");  // the intact file reads
   const std::string expected = file.string() + ": expected a fast-flow checkpoint of this case's grid "
@@ -134,7 +135,7 @@ TEST(Checkpoint, StaleTemporariesOfDeadWritersAreRemoved) {
   const auto fresh = make("fields.vtr.tmp." + std::to_string(dead), false);
   const auto live = make("checkpoint.bin.tmp." + std::to_string(::getppid()), true);
   const auto other = make("notes.tmp.txt", true);
-  write_checkpoint(dir / "checkpoint.bin", filled_solver());
+  write_filled(dir / "checkpoint.bin");
   EXPECT_FALSE(fs::exists(stale));
   EXPECT_TRUE(fs::exists(fresh));
   EXPECT_TRUE(fs::exists(live));

@@ -82,7 +82,8 @@ TEST(Ik, UnreachableTargetIsAnErrorUnlessClamped) {
   EXPECT_FALSE(clamped.converged);
   EXPECT_NEAR(clamped.residual_m, (far - clamped.reached).norm(), 1e-12);
   expect_within_limits(clamped.angles_deg);
-  // a reachable target is no error without --clamp: the standing palm moved 5 cm forward
-  const Eigen::Vector3d near = effector_position(body(), {}, "hand_r") + Eigen::Vector3d(0.05, 0, 0);
+  // a reachable target (the palm of a known posture) is no error without --clamp
+  const JointAngles posture{{"shoulder_r.flexion_deg", 70}, {"shoulder_r.abduction_deg", 20}, {"elbow_r.flexion_deg", 60}};
+  const Eigen::Vector3d near = effector_position(body(), posture, "hand_r");
   EXPECT_TRUE(reach_target(body(), {}, "hand_r", near, false).converged);
 }
