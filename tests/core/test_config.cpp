@@ -153,3 +153,55 @@ TEST(Config, ArrayOfTablesSectionsAndUnknownKeyInside) {
 TEST(Config, FromFileMissingFile) {
   EXPECT_EQ(message_of([] { Config::from_file("/nonexistent/x.toml"); }), "/nonexistent/x.toml: no such file");
 }
+
+// Issue #18 item 4: a misspelt key is reported as itself (line, did-you-mean), not as the missing
+// key it was meant to be.
+TEST(Config, MisspeltKeyReportedBeforeTheMissingOne) {
+  auto cfg = Config::from_string("[reference]\narea_m2 = 0.6\n\n[mass]\ninertia_kg_m2 = 1\nmas_kg = 90\n", "model.toml");
+  auto mass = cfg.root().section("mass");
+  mass.real("inertia_kg_m2");
+  EXPECT_EQ(message_of([&] { mass.real("mass_kg", {.min = 0, .min_open = true}); }),
+            "model.toml:6: unknown key 'mass.mas_kg' (did you mean 'mass_kg'?)");
+  // A transposition counts as one edit; the suggestion is the closest declared key.
+  auto cfg2 = Config::from_string("[mass]\nmsas_kg = 90\n", "m.toml");
+  EXPECT_EQ(message_of([&] { cfg2.root().section("mass").integer("mass_kg"); }),
+            "m.toml:2: unknown key 'mass.msas_kg' (did you mean 'mass_kg'?)");
+}
+
+TEST(Config, UnrelatedUndeclaredKeyLeavesTheMissingKeyError) {
+  // "cg_m" may be read later by other code: it is not a spelling of "mass_kg", so the missing key is
+  // the error (located at its table), and cg_m is left to finish().
+  auto cfg = Config::from_string("[mass]\ncg_m = 1\n", "m.toml");
+  EXPECT_EQ(message_of([&] { cfg.root().section("mass").real("mass_kg"); }),
+            "m.toml:1: mass.mass_kg: expected a number (required key is missing)");
+}
+
+TEST(Config, MisspeltKeyInOverrideNamesSet) {
+  auto cfg = Config::from_string("[mass]\n", "m.toml", {"mass.mass_gk=90"});
+  EXPECT_EQ(message_of([&] { cfg.root().section("mass").real("mass_kg"); }),
+            "--set: unknown key 'mass.mass_gk' (did you mean 'mass_kg'?)");
+}
+
+TEST(Config, FinishSuggestsTheClosestDeclaredKey) {
+  auto cfg = Config::from_string("[reference]\naera_m2 = 0.6\n", "m.toml");
+  cfg.root().section("reference").real("area_m2", {.def = 1.0});
+  EXPECT_EQ(message_of([&] { cfg.finish(); }),
+            "m.toml:2: unknown key 'reference.aera_m2' (did you mean 'area_m2'? known keys in [reference]: area_m2)");
+}
+
+// NaN and infinities are refused by name (file, line, key, value) in every number accessor.
+TEST(Config, NonFiniteNumbersRefused) {
+  auto cfg = Config::from_string("x = nan\ny = inf\nz = [1.0, -inf]\nm = [[1.0, nan]]\n", "c.toml");
+  auto r = cfg.root();
+  EXPECT_EQ(message_of([&] { r.real("x"); }), "c.toml:1: x = nan: expected a number (not a finite number)");
+  EXPECT_EQ(message_of([&] { r.optional_real("y", {.min = 0}); }),
+            "c.toml:2: y = inf: expected a number >= 0 (not a finite number)");
+  EXPECT_NE(message_of([&] { r.reals("z", 2); }).find("c.toml:3: z = [ 1.0, -inf ]"), std::string::npos)
+      << message_of([&] { r.reals("z", 2); });
+  EXPECT_NE(message_of([&] { r.reals("z", 2); }).find("(not a finite number)"), std::string::npos);
+  EXPECT_NE(message_of([&] { r.matrix("m", 1, 2); }).find("c.toml:4: m = "), std::string::npos);
+  EXPECT_NE(message_of([&] { r.matrix("m", 1, 2); }).find("(not a finite number)"), std::string::npos);
+  auto over = Config::from_string("", "c.toml", {"a.x=-inf"});
+  EXPECT_EQ(message_of([&] { over.root().section("a").real("x", {.def = 1.0}); }),
+            "--set: a.x = -inf: expected a number (not a finite number)");
+}
