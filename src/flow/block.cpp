@@ -1,30 +1,14 @@
 #include "flow/block.hpp"
 
 #include <fmt/format.h>
-#include <mpi.h>
 
 #include <cmath>
 #include <vector>
 
 #include "core/error.hpp"
+#include "flow/communicator.hpp"
 
 namespace fast::flow {
-
-struct Communicator {
-  MPI_Comm comm = MPI_COMM_NULL;
-  int size = 1, rank = 0;
-  Communicator(const Communicator&) = delete;
-  Communicator& operator=(const Communicator&) = delete;
-  explicit Communicator(MPI_Comm c) : comm(c) {
-    MPI_Comm_size(comm, &size);
-    MPI_Comm_rank(comm, &rank);
-  }
-  ~Communicator() {
-    int finalized = 0;
-    MPI_Finalized(&finalized);
-    if (!finalized) MPI_Comm_free(&comm);
-  }
-};
 
 namespace {
 
@@ -47,14 +31,12 @@ AxisMetrics slice(const AxisMetrics& g, int offset, int n) {
   return m;
 }
 
-// Cells [first, first + count) of n split over p ranks, for the rank at place c (the first n % p
-// ranks take one more).
-std::array<int, 2> share(int n, int p, int c) {
-  const int base = n / p, extra = n % p;
-  return {c * base + std::min(c, extra), base + (c < extra ? 1 : 0)};
-}
-
 }  // namespace
+
+std::array<int, 2> split_range(int n, int parts, int part) {
+  const int base = n / parts, extra = n % parts;
+  return {part * base + std::min(part, extra), base + (part < extra ? 1 : 0)};
+}
 
 int Reducer::ranks() const {
   return comm_ ? comm_->size : 1;
@@ -143,7 +125,7 @@ Block Block::pencil(const Grid& grid, std::array<bool, 3> periodic, std::array<i
   for (int d = 0; d < 3; ++d) {
     b.ranks[d] = dims[d];
     b.coords[d] = coords[d];
-    const auto [first, count] = share(grid.n(d), dims[d], coords[d]);
+    const auto [first, count] = split_range(grid.n(d), dims[d], coords[d]);
     b.offset[d] = first;
     b.local[d] = count;
     b.domain_face[d] = {coords[d] == 0, coords[d] == dims[d] - 1};

@@ -81,6 +81,10 @@ struct Block {
   Box interior() const { return {{0, 0, 0}, local}; }
 };
 
+// Cells {first, count} of part `part` when n cells are split over `parts` ranks (the first n % parts
+// parts take one more): the rule of every decomposition and transpose.
+std::array<int, 2> split_range(int n, int parts, int part);
+
 // The pencil layout {p_y, p_z} for `ranks` ranks on ny x nz cells: p_y p_z = ranks, as square as
 // possible, each at most the cells of its direction; InputError when none exists.
 std::array<int, 2> choose_pencils(int ranks, int ny, int nz);

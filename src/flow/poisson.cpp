@@ -19,18 +19,20 @@
 
 namespace fast::flow {
 
-namespace {
-
-// FFTW's planner is not thread-safe: every plan creation and destruction goes through this lock.
-std::mutex& fftw_planner_mutex() {
+std::mutex& poisson_detail::fftw_planner_mutex() {
   static std::mutex m;
   return m;
 }
 
-void fftw_threads_once() {
+void poisson_detail::fftw_threads_once() {
   static std::once_flag flag;
   std::call_once(flag, [] { fftw_init_threads(); });
 }
+
+namespace {
+
+using poisson_detail::fftw_planner_mutex;
+using poisson_detail::fftw_threads_once;
 
 const char* axis_name(int d) {
   return d == 0 ? "x" : d == 1 ? "y" : "z";

@@ -7,9 +7,15 @@
 //   upper_i = 1/(h_{i+1/2} w_i), lower_i = 1/(h_{i-1/2} w_i) [1/m^2]; a Neumann end has the
 //   coefficient through its end face 0; periodic wraps (p_{-1} = p_{n-1}, p_n = p_0).
 
+#include <mutex>
 #include <vector>
 
 namespace fast::flow::poisson_detail {
+
+// FFTW's planner is not thread-safe: every plan creation and destruction in the process goes
+// through this lock; fftw_threads_once() initialises FFTW's threads once.
+std::mutex& fftw_planner_mutex();
+void fftw_threads_once();
 
 // Face coefficients of L per cell (both n long), see above.
 struct AxisCoefficients {

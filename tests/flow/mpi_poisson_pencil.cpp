@@ -1,0 +1,78 @@
+// The pencil Poisson solver on 1-4 MPI ranks against the serial PoissonSolver on the whole grid
+// (every rank solves the global problem serially and compares its own cells), for all eight
+// periodic/Neumann mixes, uniform and stretched; and the bytes sent against the transpose model.
+#include <gtest/gtest.h>
+#include <mpi.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "flow/poisson_pencil.hpp"
+#include "poisson_pencil_cases.hpp"
+
+using namespace fast::flow;
+using namespace fast::flow::test;
+
+TEST(MpiPoissonPencil, MatchesTheSerialSolverForEveryBoundaryMix) {
+  for (int mask = 0; mask < 8; ++mask)
+    for (int stretch : {0, 7, 2}) {
+      const PencilCase c = pencil_case(mask, stretch);
+      const Block b = Block::pencil(c.grid, c.periodic);
+      PencilPoisson pencil(c.axes, b);
+      const int nx = c.grid.n(0), ny = c.grid.n(1), nz = c.grid.n(2);
+      std::vector<double> global(static_cast<std::size_t>(nx) * ny * nz), local(pencil.local_size());
+      for (int k = 0; k < nz; ++k)
+        for (int j = 0; j < ny; ++j)
+          for (int i = 0; i < nx; ++i) global[i + nx * (j + ny * k)] = pencil_rhs(i, j, k);
+      for (int k = 0; k < b.n(2); ++k)
+        for (int j = 0; j < b.n(1); ++j)
+          for (int i = 0; i < nx; ++i)
+            local[i + nx * (j + b.n(1) * k)] = global[i + nx * ((b.offset[1] + j) + ny * (b.offset[2] + k))];
+      pencil.solve(local);
+      PoissonSolver serial(c.axes, PoissonOptions{.planning = PoissonPlanning::estimate, .threads = 1});
+      serial.solve(global);
+      double scale = 0, diff = 0;
+      for (int k = 0; k < b.n(2); ++k)
+        for (int j = 0; j < b.n(1); ++j)
+          for (int i = 0; i < nx; ++i) {
+            const double q = global[i + nx * ((b.offset[1] + j) + ny * (b.offset[2] + k))];
+            scale = std::max(scale, std::abs(q));
+            diff = std::max(diff, std::abs(local[i + nx * (j + b.n(1) * k)] - q));
+          }
+      diff = b.reducer.max(diff);
+      scale = b.reducer.max(scale);
+      EXPECT_LT(diff, 1e-11 * scale) << "mask " << mask << " stretch " << stretch << ": " << pencil.method();
+    }
+}
+
+// Model of the traffic: a transpose sends every value of the pencil it leaves except those that
+// stay on the rank, and the way back sends what came: per solve x->y sends X - K_xy, y->z
+// Y - K_yz, z->y Z - K_yz and y->x Y - K_xy values (X, Y, Z the rank's pencils, K_xy its own x
+// range of its x-pencil, K_yz its own y range of its y-pencil).
+TEST(MpiPoissonPencil, BytesSentMatchTheTransposeModel) {
+  const PencilCase c = pencil_case(0, 0, {12, 10, 9});
+  const Block b = Block::pencil(c.grid, c.periodic);
+  PencilPoisson pencil(c.axes, b);
+  const std::array<int, 2> xr = split_range(12, b.ranks[1], b.coords[1]);
+  const std::array<int, 2> yr = split_range(10, b.ranks[2], b.coords[2]);
+  const double x_pencil = 12.0 * b.n(1) * b.n(2), y_pencil = 10.0 * xr[1] * b.n(2), z_pencil = 9.0 * xr[1] * yr[1];
+  const double kept_xy = static_cast<double>(xr[1]) * b.n(1) * b.n(2);
+  const double kept_yz = static_cast<double>(xr[1]) * yr[1] * b.n(2);
+  const double model = ((x_pencil - kept_xy) + (y_pencil - kept_yz) + (z_pencil - kept_yz) + (y_pencil - kept_xy)) *
+                       static_cast<double>(sizeof(double));
+  EXPECT_EQ(static_cast<double>(pencil.bytes_sent_per_solve()), model);
+}
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  ::testing::InitGoogleTest(&argc, argv);
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  auto& listeners = ::testing::UnitTest::GetInstance()->listeners();
+  if (rank != 0) delete listeners.Release(listeners.default_result_printer());
+  int rc = RUN_ALL_TESTS();
+  MPI_Allreduce(MPI_IN_PLACE, &rc, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);  // one rank's failure fails all
+  MPI_Finalize();
+  return rc;
+}
