@@ -172,6 +172,7 @@ PencilPoisson::PencilPoisson(const std::array<PoissonAxis, 3>& axes, const Block
   xy_range_ = split_range(n_[0], py, cy);  // x on the y- and z-pencils: split the way y was
   yz_range_ = split_range(n_[1], pz, cz);  // y on the z-pencil: split the way z was
   x_.assign(static_cast<std::size_t>(n_[0]) * y_range_[1] * z_range_[1], 0.0);
+  work_.assign(x_.size(), 0.0);
   y_.assign(static_cast<std::size_t>(n_[1]) * xy_range_[1] * z_range_[1], 0.0);
   z_.assign(static_cast<std::size_t>(n_[2]) * yz_range_[1] * xy_range_[1], 0.0);
   line_[0] = std::make_unique<Line>(axes[0], x_.data(), y_range_[1] * z_range_[1], lambda_[0]);

@@ -24,21 +24,55 @@ double seconds_since(clock_type::time_point t0) {
 
 FlowSolver::FlowSolver(Grid grid, BoundarySet bc, SolverSettings settings)
     : grid_(std::move(grid)), bc_(bc), settings_(settings),
-      block_(whole_block(grid_, bc_)) {
+      block_(settings_.single_rank ? whole_block(grid_, bc_)
+                                   : Block::pencil(grid_, bc_.periodic_axes(), settings_.pencils)) {
   constexpr int ghosts = 1;
   state_.u = VelocityField(block_.local, ghosts);
   state_.p = Field(block_.local, ghosts);
   rhs_ = VelocityField(block_.local, ghosts);
   u_next_ = VelocityField(block_.local, ghosts);
+  if (block_.reducer.ranks() > 1) {
+    pencil_poisson_ = std::make_unique<PencilPoisson>(make_poisson_axes(grid_, bc_), block_);
+    phi_ = Field(block_.local, ghosts);
+    return;
+  }
   PoissonOptions opt;
   if (!parallel_worth(grid_.cells())) opt.threads = 1;  // small grids: threads cost more than they give
   opt.planning = settings_.deterministic_pressure ? PoissonPlanning::estimate : PoissonPlanning::measure;
   poisson_ = std::make_unique<PoissonSolver>(make_poisson_axes(grid_, bc_), opt);
 }
 
+std::string FlowSolver::pressure_method() const {
+  return poisson_ ? poisson_->method() : pencil_poisson_->method();
+}
+
+std::span<double> FlowSolver::pressure_workspace() {
+  return poisson_ ? poisson_->workspace() : pencil_poisson_->workspace();
+}
+
+void FlowSolver::solve_pressure(std::span<double> f) {
+  if (poisson_)
+    poisson_->solve(f);
+  else
+    pencil_poisson_->solve(f);
+}
+
+void FlowSolver::correct_from_flat(std::span<const double> phi, double scale) {
+  if (poisson_) {
+    correct_velocity_flat(block_, phi, scale, state_.u);
+    return;
+  }
+  array_to_field(phi, phi_);
+  fill_scalar_ghosts(block_, bc_, phi_);
+  correct_velocity(block_, phi_, scale, state_.u);
+}
+
 FlowSolver::~FlowSolver() = default;
 
 void FlowSolver::set_eddy_viscosity(std::unique_ptr<EddyViscosityModel> model) {
+  if (model && block_.reducer.ranks() > 1)
+    throw InputError(ErrorContext{.key = "les.model", .value = model->name(),
+                                  .expected = "\"none\" on several MPI ranks (the subgrid models run on one rank so far)"});
   nu_model_ = std::move(model);
   if (nu_model_) {
     nu_eff_ = Field(block_.local, 1, settings_.nu);
@@ -47,6 +81,9 @@ void FlowSolver::set_eddy_viscosity(std::unique_ptr<EddyViscosityModel> model) {
 }
 
 void FlowSolver::set_forcing(std::unique_ptr<ForcingHook> hook) {
+  if (hook && block_.reducer.ranks() > 1)
+    throw InputError(ErrorContext{.key = "body", .value = hook->name(),
+                                  .expected = "no immersed bodies on several MPI ranks (they run on one rank so far)"});
   forcing_ = std::move(hook);
   loads_.clear();
   if (forcing_)
@@ -66,9 +103,9 @@ void FlowSolver::project_initial() {
   apply_velocity_boundaries(block_, bc_, state_.u);
   balance_outflow(block_, bc_, state_.u);
   apply_velocity_boundaries(block_, bc_, state_.u);
-  auto work = poisson_->workspace();
+  auto work = pressure_workspace();
   divergence_to_array(block_, state_.u, 1.0, work);
-  poisson_->solve(work);
+  solve_pressure(work);
   Field phi(block_.local, 1);
   array_to_field(work, phi);
   fill_scalar_ghosts(block_, bc_, phi);
@@ -114,14 +151,14 @@ void FlowSolver::stage(int k, double dt) {
   apply_velocity_boundaries(block_, bc_, u);
 
   // 5. projection: L phi = div u* / (alpha dt), u = u* - alpha dt G phi, p = phi
-  auto work = poisson_->workspace();
+  auto work = pressure_workspace();
   divergence_to_array(block_, u, 1.0 / (alpha * dt), work);
   timings_.other_s += seconds_since(t0);
   t0 = clock_type::now();
-  poisson_->solve(work);
+  solve_pressure(work);
   timings_.pressure_s += seconds_since(t0);
   t0 = clock_type::now();
-  correct_velocity_flat(block_, work, alpha * dt, u);
+  correct_from_flat(work, alpha * dt);
   // the pressure of the step, p = Σ_k α_k φ_k (Σ α_k = 1): the pressure whose gradient the three
   // projections applied over the step, α_k dt each. The stage pressures differ by O(1), independent
   // of dt, next to immersed bodies (each projection also absorbs the previous stage's correction of

@@ -34,6 +34,7 @@
 #include "flow/grid.hpp"
 #include "flow/hooks.hpp"
 #include "flow/poisson.hpp"
+#include "flow/poisson_pencil.hpp"
 
 namespace fast::flow {
 
@@ -45,6 +46,10 @@ struct SolverSettings {
   double dt_max = 1e30;        // s, cap on the adaptive time step
   std::array<double, 3> body_force{};  // uniform acceleration (e.g. a mean pressure gradient), m/s^2
   bool deterministic_pressure = true;  // FFTW "estimate" plans: identical results run to run
+  // [parallel] pencils: ranks along y and z of the x-pencil decomposition ({0, 0}: chosen);
+  // single_rank: the whole grid on this rank even when MPI runs several (e.g. a reference solve)
+  std::array<int, 2> pencils{0, 0};
+  bool single_rank = false;
 };
 
 struct FlowState {
@@ -86,7 +91,7 @@ class FlowSolver {
   FlowState& state() { return state_; }
   const FlowState& state() const { return state_; }
   const StepTimings& timings() const { return timings_; }
-  std::string pressure_method() const { return poisson_->method(); }
+  std::string pressure_method() const;
 
   // Extension points (hooks.hpp). The solver owns them.
   void set_eddy_viscosity(std::unique_ptr<EddyViscosityModel> model);
@@ -126,6 +131,12 @@ class FlowSolver {
  private:
   void stage(int k, double dt);
   void fill_viscosity();
+  // The pressure solver's array for div u* (this rank's cells, flat), its solve in place, and the
+  // correction u -= scale G phi from it (one rank: straight from the flat array; several: through
+  // a ghosted field whose halos come from the neighbours).
+  std::span<double> pressure_workspace();
+  void solve_pressure(std::span<double> f);
+  void correct_from_flat(std::span<const double> phi, double scale);
 
   Grid grid_;
   BoundarySet bc_;
@@ -136,7 +147,9 @@ class FlowSolver {
   VelocityField u_next_;  // the predicted velocity, swapped with state_.u after the update
   Field nu_eff_;
   Field nu_t_;
-  std::unique_ptr<PoissonSolver> poisson_;
+  std::unique_ptr<PoissonSolver> poisson_;         // one rank: the fused-plan direct solver
+  std::unique_ptr<PencilPoisson> pencil_poisson_;  // several ranks: the pencil solver
+  Field phi_;                                      // several ranks: phi with halos for the correction
   std::unique_ptr<EddyViscosityModel> nu_model_;
   std::unique_ptr<ForcingHook> forcing_;
   std::vector<BodyLoad> loads_;

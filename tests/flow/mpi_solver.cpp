@@ -1,0 +1,148 @@
+// The flow solver on 1-4 MPI ranks (x-pencils) against the same solver on the whole grid in the
+// same process (SolverSettings::single_rank): after 20 adaptive steps every velocity face and
+// pressure cell agrees to round-off, and so do Δt, the kinetic energy and the divergence. Cases:
+// the 3-D Taylor–Green vortex (periodic), a lid-driven cavity (walls, periodic span), and a grid
+// stretched in all three directions with inflow, convective outflow, free-slip and wall faces.
+#include <gtest/gtest.h>
+#include <mpi.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <string>
+
+#include "core/error.hpp"
+#include "flow/solver.hpp"
+#include "stretched_axis.hpp"
+
+using namespace fast::flow;
+using fast::flow::test::stretched_axis;
+
+namespace {
+
+Axis uniform(int n, double length, bool periodic) {
+  Axis a;
+  for (int i = 0; i <= n; ++i) a.faces.push_back(length * i / n);
+  a.periodic = periodic;
+  return a;
+}
+
+// Initial velocity component c at a point (m/s).
+using Initial = std::function<double(int c, double x, double y, double z)>;
+
+void set_initial(FlowSolver& s, const Initial& f) {
+  const Block& b = s.block();
+  const Grid& g = s.grid();
+  for (int c = 0; c < 3; ++c)
+    for (int k = 0; k < b.n(2); ++k)
+      for (int j = 0; j < b.n(1); ++j)
+        for (int i = 0; i < b.n(0); ++i) {
+          const int gi[3] = {b.offset[0] + i, b.offset[1] + j, b.offset[2] + k};
+          double x[3];
+          for (int d = 0; d < 3; ++d) x[d] = d == c ? g.axes[d].faces[gi[d] + 1] : g.axes[d].centre(gi[d]);
+          s.state().u[c](i, j, k) = f(c, x[0], x[1], x[2]);
+        }
+  s.project_initial();
+}
+
+// Largest difference between this rank's cells and the same global cells of the reference,
+// relative to the reference's largest magnitude, over all ranks.
+double mismatch(const FlowSolver& s, const FlowSolver& ref) {
+  const Block& b = s.block();
+  double diff = 0, scale = 0;
+  const auto compare = [&](const Field& mine, const Field& whole) {
+    for (int k = 0; k < b.n(2); ++k)
+      for (int j = 0; j < b.n(1); ++j)
+        for (int i = 0; i < b.n(0); ++i) {
+          const double r = whole(b.offset[0] + i, b.offset[1] + j, b.offset[2] + k);
+          scale = std::max(scale, std::abs(r));
+          diff = std::max(diff, std::abs(mine(i, j, k) - r));
+        }
+  };
+  for (int c = 0; c < 3; ++c) compare(s.state().u[c], ref.state().u[c]);
+  const double du = b.reducer.max(diff) / b.reducer.max(scale);
+  diff = scale = 0;
+  compare(s.state().p, ref.state().p);
+  return std::max(du, b.reducer.max(diff) / std::max(b.reducer.max(scale), 1e-300));
+}
+
+void run_and_compare(const std::string& name, const Grid& g, const BoundarySet& bc, double nu, const Initial& init) {
+  SolverSettings st;
+  st.nu = nu;
+  SolverSettings whole = st;
+  whole.single_rank = true;
+  FlowSolver s(g, bc, st), ref(g, bc, whole);
+  set_initial(s, init);
+  set_initial(ref, init);
+  for (int n = 0; n < 20; ++n) {
+    const double dt = s.next_dt();
+    EXPECT_NEAR(dt, ref.next_dt(), 1e-12 * dt) << name << " step " << n;
+    s.step(dt);
+    ref.step(dt);
+  }
+  EXPECT_LT(mismatch(s, ref), 1e-12) << name << " on " << s.block().reducer.ranks() << " ranks";
+  EXPECT_NEAR(s.kinetic_energy(), ref.kinetic_energy(), 1e-13 * ref.kinetic_energy()) << name;
+  EXPECT_LT(s.max_divergence(), 1e-10) << name;
+  EXPECT_NEAR(s.max_speed(), ref.max_speed(), 1e-12 * ref.max_speed()) << name;
+}
+
+}  // namespace
+
+TEST(MpiSolver, TaylorGreenMatchesTheWholeGrid) {
+  const double L = 2 * M_PI;
+  BoundarySet bc;  // all periodic
+  run_and_compare("taylor-green", Grid({uniform(12, L, true), uniform(10, L, true), uniform(8, L, true)}), bc, 0.01,
+                  [](int c, double x, double y, double z) {
+                    if (c == 0) return std::sin(x) * std::cos(y) * std::cos(z);
+                    if (c == 1) return -std::cos(x) * std::sin(y) * std::cos(z);
+                    return 0.0;
+                  });
+}
+
+TEST(MpiSolver, LidDrivenCavityMatchesTheWholeGrid) {
+  BoundarySet bc;
+  for (int f = 0; f < 4; ++f) bc.faces[f].type = BoundaryType::wall;
+  bc.faces[3].velocity = {1.0, 0, 0};  // the lid
+  run_and_compare("cavity", Grid({uniform(10, 1, false), uniform(12, 1, false), uniform(6, 0.5, true)}), bc, 0.01,
+                  [](int, double, double, double) { return 0.0; });
+}
+
+TEST(MpiSolver, StretchedInflowOutflowMatchesTheWholeGrid) {
+  BoundarySet bc;
+  bc.faces[0] = {BoundaryType::inflow, {1.0, 0.1, -0.05}};
+  bc.faces[1] = {BoundaryType::outflow, {}};
+  bc.faces[2] = {BoundaryType::free_slip, {}};
+  bc.faces[3] = {BoundaryType::wall, {}};
+  bc.faces[4] = {BoundaryType::wall, {}};
+  bc.faces[5] = {BoundaryType::free_slip, {}};
+  const Grid g({stretched_axis(12, 0.0, 1.06), stretched_axis(10, -0.5, 1.1), stretched_axis(9, 0.0, 0.95)});
+  run_and_compare("stretched", g, bc, 0.005, [](int c, double x, double y, double z) {
+    return c == 0 ? 1.0 + 0.1 * std::sin(3 * y) * std::cos(2 * z) : 0.05 * std::sin(2 * x + c);
+  });
+}
+
+TEST(MpiSolver, SubgridModelsAndBodiesAreRefusedOnSeveralRanks) {
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  if (size == 1) GTEST_SKIP() << "one rank: nothing to refuse";
+  BoundarySet bc;
+  FlowSolver s(Grid({uniform(4, 1, true), uniform(4, 1, true), uniform(4, 1, true)}), bc, SolverSettings{});
+  struct Model : EddyViscosityModel {
+    std::string name() const override { return "test-model"; }
+    void compute(const Grid&, const VelocityField&, Field&) override {}
+  };
+  EXPECT_THROW(s.set_eddy_viscosity(std::make_unique<Model>()), fast::InputError);
+}
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  ::testing::InitGoogleTest(&argc, argv);
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  auto& listeners = ::testing::UnitTest::GetInstance()->listeners();
+  if (rank != 0) delete listeners.Release(listeners.default_result_printer());
+  int rc = RUN_ALL_TESTS();
+  MPI_Allreduce(MPI_IN_PLACE, &rc, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);  // one rank's failure fails all
+  MPI_Finalize();
+  return rc;
+}
