@@ -238,6 +238,15 @@ FlowCase read_case(const Config& cfg) {
   const Section pr = root.section("pressure");
   c.solver.deterministic_pressure = pr.boolean("deterministic", true);
 
+  // parallel: the x-pencil layout over the MPI ranks, ranks along y and z ([0, 0]: chosen)
+  const Section par = root.section("parallel");
+  const std::vector<double> pencils = par.reals("pencils", 2, {.min = 0.0}, std::vector<double>{0.0, 0.0});
+  for (int a = 0; a < 2; ++a) {
+    if (pencils[a] != std::floor(pencils[a]) || pencils[a] > 1e6)
+      par.fail("pencils", "two whole numbers of ranks [along y, along z], or [0, 0] to choose");
+    c.solver.pencils[a] = static_cast<int>(pencils[a]);
+  }
+
   // output
   const Section o = root.section("output");
   c.output.history_every = o.integer("history_every", {.def = 1, .min = 1});
@@ -302,11 +311,20 @@ void apply_initial_condition(const InitialCondition& ic, FlowSolver& solver) {
   const Grid& g = solver.grid();
   auto& u = solver.state().u;
   const double nu = solver.settings().nu;
+  const Block& b = solver.block();
+  const auto mine = [&](int d, int i) { return i >= b.offset[d] && i < b.offset[d] + b.local[d]; };
+  // the noise is drawn for every global cell in the same order on every rank (the same field
+  // whatever the decomposition); each rank keeps its own cells
   std::mt19937_64 rng(ic.seed);
   std::uniform_real_distribution<double> noise(-1.0, 1.0);
   for (int k = 0; k < g.n(2); ++k)
     for (int j = 0; j < g.n(1); ++j)
       for (int i = 0; i < g.n(0); ++i) {
+        if (!mine(0, i) || !mine(1, j) || !mine(2, k)) {
+          if (ic.noise > 0)
+            for (int d = 0; d < 3; ++d) (void)noise(rng);
+          continue;
+        }
         for (int d = 0; d < 3; ++d) {
           // position of the face of component d
           double x[3] = {g.axes[0].centre(i), g.axes[1].centre(j), g.axes[2].centre(k)};
@@ -324,7 +342,7 @@ void apply_initial_condition(const InitialCondition& ic, FlowSolver& solver) {
             if (d == 1) v = -V * std::cos(x[0] / L) * std::sin(x[1] / L) * cz;
           }
           if (ic.noise > 0) v += ic.noise * noise(rng);
-          u[d](i, j, k) = v;
+          u[d](i - b.offset[0], j - b.offset[1], k - b.offset[2]) = v;
         }
       }
   solver.project_initial();

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "flow/case.hpp"
 #include "flow/solver.hpp"
 #include "stretched_axis.hpp"
 
@@ -119,6 +120,23 @@ TEST(MpiSolver, StretchedInflowOutflowMatchesTheWholeGrid) {
   run_and_compare("stretched", g, bc, 0.005, [](int c, double x, double y, double z) {
     return c == 0 ? 1.0 + 0.1 * std::sin(3 * y) * std::cos(2 * z) : 0.05 * std::sin(2 * x + c);
   });
+}
+
+// The case's initial condition with random noise: every rank draws the global sequence and keeps
+// its cells, so the projected field is the whole grid's whatever the decomposition.
+TEST(MpiSolver, NoisyInitialConditionIsTheWholeGrids) {
+  const double L = 2 * M_PI;
+  const Grid g({uniform(12, L, true), uniform(10, L, true), uniform(8, L, true)});
+  BoundarySet bc;
+  SolverSettings whole;
+  whole.single_rank = true;
+  FlowSolver s(g, bc, SolverSettings{}), ref(g, bc, whole);
+  InitialCondition ic;
+  ic.kind = InitialCondition::Kind::taylor_green;
+  ic.noise = 0.2;
+  apply_initial_condition(ic, s);
+  apply_initial_condition(ic, ref);
+  EXPECT_LT(mismatch(s, ref), 1e-12);
 }
 
 TEST(MpiSolver, SubgridModelsAndBodiesAreRefusedOnSeveralRanks) {
