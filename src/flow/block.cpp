@@ -41,6 +41,10 @@ std::array<int, 2> split_range(int n, int parts, int part) {
 int Reducer::ranks() const {
   return comm_ ? comm_->size : 1;
 }
+std::size_t Reducer::halo_bytes_sent() const {
+  return comm_ ? comm_->halo_bytes_sent : 0;
+}
+
 int Reducer::rank() const {
   return comm_ ? comm_->rank : 0;
 }
@@ -174,6 +178,7 @@ void exchange_halos(Field& f, const Block& block, int d) {
     const int lo = block.neighbour[d][0], hi = block.neighbour[d][1];
     const int to_lo = lo < 0 ? MPI_PROC_NULL : lo, to_hi = hi < 0 ? MPI_PROC_NULL : hi;
     const int c = static_cast<int>(count);
+    block.reducer.communicator()->halo_bytes_sent += ((lo >= 0) + (hi >= 0)) * count * sizeof(double);
     // upward: the high planes to the high neighbour, the low ghosts from the low one
     copy_planes<true>(f, d, n - g, send);
     MPI_Sendrecv(send.data(), c, MPI_DOUBLE, to_hi, 2 * d, recv.data(), c, MPI_DOUBLE, to_lo, 2 * d, comm,

@@ -46,6 +46,8 @@ class Reducer {
   // Element-wise sum of several partial sums at once (one message on many ranks).
   void sum(std::span<double> local) const;
   const Communicator* communicator() const { return comm_.get(); }
+  // Bytes this rank has sent to other ranks in halo exchanges of blocks with this reducer.
+  std::size_t halo_bytes_sent() const;
 
  private:
   std::shared_ptr<const Communicator> comm_;

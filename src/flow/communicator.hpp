@@ -5,11 +5,14 @@
 
 #include <mpi.h>
 
+#include <cstddef>
+
 namespace fast::flow {
 
 struct Communicator {
   MPI_Comm comm = MPI_COMM_NULL;
   int size = 1, rank = 0;
+  mutable std::size_t halo_bytes_sent = 0;  // by exchange_halos on this rank, to other ranks
   Communicator(const Communicator&) = delete;
   Communicator& operator=(const Communicator&) = delete;
   explicit Communicator(MPI_Comm c) : comm(c) {

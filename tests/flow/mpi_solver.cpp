@@ -139,6 +139,31 @@ TEST(MpiSolver, NoisyInitialConditionIsTheWholeGrids) {
   EXPECT_LT(mismatch(s, ref), 1e-12);
 }
 
+// The bytes a rank sends in one step against the written model (docs/performance.md, "The solver
+// on MPI"): per Runge–Kutta stage three halo exchanges of the velocity (after the update, after
+// the forcing, after the correction) and one of φ, plus p once per step: 31 field exchanges; each
+// sends, along every split direction and to each existing neighbour, one ghost plane spanning the
+// other two directions with their ghosts, (n_a + 2)(n_b + 2) doubles. Plus three pressure solves.
+TEST(MpiSolver, BytesPerStepMatchTheTrafficModel) {
+  BoundarySet bc;
+  for (int f = 2; f < 4; ++f) bc.faces[f].type = BoundaryType::wall;  // y bounded: its ends send nothing
+  const Grid g({uniform(12, 1, true), uniform(10, 1, false), uniform(8, 1, true)});
+  FlowSolver s(g, bc, SolverSettings{});
+  set_initial(s, [](int c, double x, double y, double) { return c == 0 ? std::sin(6 * y) : 0.1 * std::cos(6 * x); });
+  const Block& b = s.block();
+  const double halo_before = static_cast<double>(b.reducer.halo_bytes_sent());
+  s.step(s.next_dt());
+  const double halo = static_cast<double>(b.reducer.halo_bytes_sent()) - halo_before;
+  double per_field = 0;
+  for (int d = 1; d < 3; ++d) {
+    if (b.ranks[d] == 1) continue;
+    const int other = d == 1 ? 2 : 1;
+    const double plane = (b.n(0) + 2.0) * (b.n(other) + 2.0);
+    per_field += ((b.neighbour[d][0] >= 0) + (b.neighbour[d][1] >= 0)) * plane * sizeof(double);
+  }
+  EXPECT_EQ(halo, 31 * per_field) << "rank " << b.reducer.rank();
+}
+
 TEST(MpiSolver, SubgridModelsAndBodiesAreRefusedOnSeveralRanks) {
   int size = 1;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
