@@ -77,7 +77,6 @@ struct PencilPoisson::Line {
 // each peer the cells of its own block that fall in the peer's block of the other layout.
 // Blocks are boxes of global indices; both sides walk a box in the same (z, y, x) order.
 struct PencilPoisson::Transposer {
-  using Address = std::function<std::size_t(int, int, int)>;  // global (i, j, k) -> local offset
   MPI_Comm comm = MPI_COMM_NULL;
   int size = 1, rank = 0;
   std::vector<Box> from_box, to_box;  // per peer: my cells in its block (send), its cells in mine (receive)
@@ -128,7 +127,9 @@ struct PencilPoisson::Transposer {
         for (int i = b.lo[0]; i < b.hi[0]; ++i) f(i, j, k);
   }
   // forward: layout a -> b; otherwise b -> a (the same boxes, the roles swapped).
-  void run(const double* in, const Address& in_at, double* out, const Address& out_at, bool forward) {
+  // in_at / out_at: global (i, j, k) -> offset in the layout of `in` / `out`
+  template <class InAt, class OutAt>
+  void run(const double* in, InAt in_at, double* out, OutAt out_at, bool forward) {
     const auto& pack_box = forward ? from_box : to_box;
     const auto& unpack_box = forward ? to_box : from_box;
     const auto& sc = forward ? send_counts : recv_counts;

@@ -92,6 +92,10 @@ class FlowSolver {
   const FlowState& state() const { return state_; }
   const StepTimings& timings() const { return timings_; }
   std::string pressure_method() const;
+  // Bytes this rank sends per step in the pressure solver's transposes (three solves; 0 on one rank).
+  std::size_t pressure_bytes_sent_per_step() const {
+    return pencil_poisson_ ? 3 * pencil_poisson_->bytes_sent_per_solve() : 0;
+  }
 
   // Extension points (hooks.hpp). The solver owns them.
   void set_eddy_viscosity(std::unique_ptr<EddyViscosityModel> model);
