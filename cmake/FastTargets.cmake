@@ -71,12 +71,12 @@ function(fast_test name)
 endfunction()
 
 # fast_mpi_test(NAME SOURCES... DEPENDS libs... RANKS counts...)
-#   One GoogleTest executable with its own main (MPI_Init, one result for all ranks), registered
+#   One GoogleTest executable with tests/mpi_test_main.cpp (MPI_Init, one result for all ranks), registered
 #   once per rank count as NAME.npN, run by mpirun (as root too; more ranks than cores allowed),
 #   labels `unit` and `mpi`, one OpenMP thread per rank.
 function(fast_mpi_test name)
   cmake_parse_arguments(T "" "" "SOURCES;DEPENDS;RANKS" ${ARGN})
-  add_executable(${name} ${T_SOURCES})
+  add_executable(${name} ${T_SOURCES} ${PROJECT_SOURCE_DIR}/tests/mpi_test_main.cpp)
   target_link_libraries(${name} PRIVATE fast_options ${T_DEPENDS} GTest::gtest MPI::MPI_CXX OpenMP::OpenMP_CXX)
   foreach(n ${T_RANKS})
     add_test(NAME ${name}.np${n}

@@ -16,33 +16,19 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "cli_runner.hpp"
+
 #include "../aero/shapes.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& f) {
-  std::ifstream in(f);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+using Result = fast::test::CliResult;
+using fast::test::slurp;
 
 // Run `fast ARGS` in `dir`, capturing stdout and stderr.
-Result run(const fs::path& dir, const std::string& args) {
-  const std::string out = (dir / "out.txt").string(), err = (dir / "err.txt").string();
-  const std::string cmd = "cd " + dir.string() + " && " + FAST_BINARY + " " + args + " > " + out + " 2> " + err;
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
+Result run(const fs::path& dir, const std::string& args) { return fast::test::run_cli(dir, FAST_BINARY, args); }
 
 void expect_input_error(const fs::path& dir, const std::string& args, const std::string& fragment) {
   const Result r = run(dir, args);

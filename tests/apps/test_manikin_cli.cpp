@@ -11,19 +11,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "cli_runner.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& f) {
-  std::ifstream in(f);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+using Result = fast::test::CliResult;
+using fast::test::slurp;
 
 fs::path scratch() {
   const fs::path d = fs::temp_directory_path() / ("fast_test_manikin_cli_" + std::to_string(::getpid()));
@@ -32,17 +27,7 @@ fs::path scratch() {
 }
 
 // Run `fast ARGS` in the scratch folder, capturing stdout and stderr.
-Result run(const std::string& args) {
-  const fs::path dir = scratch();
-  const std::string out = (dir / "out.txt").string(), err = (dir / "err.txt").string();
-  const std::string cmd = "cd " + dir.string() + " && " + FAST_BINARY + " " + args + " > " + out + " 2> " + err;
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
+Result run(const std::string& args) { return fast::test::run_cli(scratch(), FAST_BINARY, args); }
 
 }  // namespace
 

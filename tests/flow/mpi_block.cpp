@@ -116,17 +116,3 @@ TEST(MpiBlock, ALayoutThatDoesNotMultiplyToTheRanksIsRefused) {
   const Grid g = test_grid({false, false, false});
   EXPECT_THROW(Block::pencil(g, {false, false, false}, {world_size() + 1, 1}), fast::InputError);
 }
-
-int main(int argc, char** argv) {
-  MPI_Init(&argc, &argv);
-  ::testing::InitGoogleTest(&argc, argv);
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  if (rank != 0)
-    delete ::testing::UnitTest::GetInstance()->listeners().Release(
-        ::testing::UnitTest::GetInstance()->listeners().default_result_printer());
-  int rc = RUN_ALL_TESTS();
-  MPI_Allreduce(MPI_IN_PLACE, &rc, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);  // one rank's failure fails all
-  MPI_Finalize();
-  return rc;
-}

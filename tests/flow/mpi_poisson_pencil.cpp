@@ -63,16 +63,3 @@ TEST(MpiPoissonPencil, BytesSentMatchTheTransposeModel) {
                        static_cast<double>(sizeof(double));
   EXPECT_EQ(static_cast<double>(pencil.bytes_sent_per_solve()), model);
 }
-
-int main(int argc, char** argv) {
-  MPI_Init(&argc, &argv);
-  ::testing::InitGoogleTest(&argc, argv);
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  auto& listeners = ::testing::UnitTest::GetInstance()->listeners();
-  if (rank != 0) delete listeners.Release(listeners.default_result_printer());
-  int rc = RUN_ALL_TESTS();
-  MPI_Allreduce(MPI_IN_PLACE, &rc, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);  // one rank's failure fails all
-  MPI_Finalize();
-  return rc;
-}
