@@ -3,8 +3,11 @@
 #include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <fcntl.h>
+#include <map>
+#include <mutex>
 #include <sstream>
 #include <unistd.h>
 
@@ -20,12 +23,48 @@ std::filesystem::path temporary_for(const std::filesystem::path& path) {
   return tmp;
 }
 
-void fsync_path(const std::filesystem::path& p) {
+// fsync of `p`: 0, or the errno of the failure (a file whose data may not be on disk).
+int fsync_path(const std::filesystem::path& p) {
   int fd = ::open(p.c_str(), O_RDONLY);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
+  if (fd < 0) return errno;
+  const int rc = ::fsync(fd);
+  const int err = rc == 0 ? 0 : errno;
+  ::close(fd);
+  return err;
+}
+
+// errno of a failed stream operation, EIO when the library left none.
+int stream_errno() { return errno != 0 ? errno : EIO; }
+
+// The fault-injection switch FAST_FAULT_FULL_DISK="<file name>:<n>[,<file name>:<n>...]"
+// (docs/reliability.md): true when this write of `path` is the n-th atomic write in this process of
+// a file with that name (counted since the variable took its current value; unset, the counts
+// start again).
+bool injected_full_disk(const std::filesystem::path& path) {
+  static std::mutex mutex;
+  static std::string active;
+  static std::map<std::string, int> counts;
+  const char* spec = std::getenv("FAST_FAULT_FULL_DISK");
+  std::lock_guard<std::mutex> lock(mutex);
+  if (spec == nullptr || *spec == '\0') {
+    active.clear();
+    counts.clear();
+    return false;
   }
+  if (active != spec) {
+    active = spec;
+    counts.clear();
+  }
+  const std::string name = path.filename().string();
+  bool fail = false;
+  std::stringstream entries(active);
+  for (std::string entry; std::getline(entries, entry, ',');) {
+    const auto colon = entry.rfind(':');
+    if (colon == std::string::npos || entry.substr(0, colon) != name) continue;
+    const int n = std::atoi(entry.c_str() + colon + 1);
+    if (++counts[entry] == n) fail = true;
+  }
+  return fail;
 }
 
 void make_parent(const std::filesystem::path& path) {
@@ -37,13 +76,17 @@ void make_parent(const std::filesystem::path& path) {
 }
 
 void rename_into_place(const std::filesystem::path& tmp, const std::filesystem::path& path) {
-  fsync_path(tmp);
+  if (const int err = fsync_path(tmp); err != 0) {  // not on disk: keep the old file
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw RuntimeError(ErrorContext{.file = path.string(), .detail = std::string("cannot write: ") + std::strerror(err)});
+  }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::string why = std::strerror(errno);
     std::filesystem::remove(tmp);
     throw RuntimeError(ErrorContext{.file = path.string(), .detail = "cannot write: " + why});
   }
-  if (path.has_parent_path()) fsync_path(path.parent_path());
+  if (path.has_parent_path()) fsync_path(path.parent_path());  // best effort: the rename is done
 }
 
 }  // namespace
@@ -57,6 +100,12 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view conte
 AtomicWriter::AtomicWriter(std::filesystem::path path, std::ios::openmode mode)
     : path_(std::move(path)), tmp_(temporary_for(path_)) {
   make_parent(path_);
+  // an injected full disk: the content goes to /dev/full, whose writes fail with ENOSPC
+  if (injected_full_disk(path_)) {
+    out_.open("/dev/full", mode);
+    if (out_) return;
+    injected_failure_ = true;  // no /dev/full: the commit fails instead
+  }
   out_.open(tmp_, mode);
   if (!out_)
     throw RuntimeError(ErrorContext{.file = path_.string(), .detail = std::string("cannot open for writing: ") +
@@ -72,13 +121,21 @@ AtomicWriter::~AtomicWriter() {
 }
 
 void AtomicWriter::commit() {
-  out_.flush();
-  bool ok = static_cast<bool>(out_);
+  // the cause: errno of the first failure (a write into stream() that failed leaves it set)
+  int err = 0;
+  if (out_) {
+    errno = 0;
+    out_.flush();
+  }
+  if (!out_) err = stream_errno();
+  if (err == 0) errno = 0;
   out_.close();
-  if (!ok) {
+  if (err == 0 && !out_) err = stream_errno();
+  if (err == 0 && injected_failure_) err = ENOSPC;
+  if (err != 0) {
     std::error_code ec;
     std::filesystem::remove(tmp_, ec);
-    throw RuntimeError(ErrorContext{.file = path_.string(), .detail = "write failed (disk full?)"});
+    throw RuntimeError(ErrorContext{.file = path_.string(), .detail = std::string("cannot write: ") + std::strerror(err)});
   }
   rename_into_place(tmp_, path_);
   committed_ = true;

@@ -1,7 +1,12 @@
 #pragma once
 // Atomic file writes: content goes to a temporary file beside the target, is flushed to disk, and
 // is renamed over the target only when complete. An interrupted program leaves either the old file
-// or the new one, never half of one.
+// or the new one, never half of one. A failed write (open, write, flush, close, fsync, rename) is a
+// one-line RuntimeError "<target>: cannot write: <strerror>" (e.g. "No space left on device"); the
+// temporary is removed and the target keeps its previous content.
+// Fault injection for tests (docs/reliability.md): FAST_FAULT_FULL_DISK="<file name>:<n>[,...]"
+// makes the n-th atomic write of a file with that name in this process fail with ENOSPC, as on a
+// full disk (its content goes to /dev/full).
 
 #include <filesystem>
 #include <fstream>
@@ -30,6 +35,7 @@ class AtomicWriter {
   std::filesystem::path tmp_;
   std::ofstream out_;
   bool committed_ = false;
+  bool injected_failure_ = false;  // FAST_FAULT_FULL_DISK without /dev/full: commit() fails
 };
 
 // Remove the temporaries "<name>.tmp.<pid>" that writers killed before their commit (kill -9, a

@@ -1,7 +1,9 @@
 #include "flow/checkpoint.hpp"
 
+#include <cerrno>
 #include <cstdint>
 #include <cstring>
+#include <optional>
 #include <fmt/format.h>
 #include <fstream>
 
@@ -14,10 +16,11 @@ namespace fast::flow {
 namespace {
 
 constexpr char magic[8] = {'F', 'A', 'S', 'T', 'F', 'L', 'W', '1'};
-constexpr std::uint32_t version = 3;           // written
+constexpr std::uint32_t version = 4;           // written
 constexpr std::uint32_t oldest_version = 1;    // still read (no statistics block)
 constexpr std::uint32_t first_checksummed = 3;  // versions before it carry no checksum
 constexpr std::streamoff checksum_offset = 12;  // after the magic and the version
+constexpr std::uint32_t first_with_nu_t = 4;    // versions before it carry no eddy viscosity
 
 // 64-bit FNV-1a over the bytes after the checksum field.
 struct Fnv1a {
@@ -33,6 +36,7 @@ struct Fnv1a {
 struct Writer {
   std::ostream& o;
   Fnv1a sum;
+  int error = 0;  // errno of the first failed write (the cause named in the error), 0 while none
   template <class T>
   void put(const T& v) {
     put_array(&v, 1);
@@ -40,6 +44,7 @@ struct Writer {
   template <class T>
   void put_array(const T* p, std::size_t n) {
     o.write(reinterpret_cast<const char*>(p), static_cast<std::streamsize>(n * sizeof(T)));
+    if (!o && error == 0) error = errno != 0 ? errno : EIO;
     sum.add(p, n * sizeof(T));
   }
 };
@@ -119,11 +124,13 @@ void write_checkpoint(const std::filesystem::path& file, const FlowSolver& s, co
   AtomicWriter aw(file, std::ios::out | std::ios::binary);
   auto& o = aw.stream();
   const auto& g = s.grid();
+  errno = 0;
   o.write(magic, 8);
   o.write(reinterpret_cast<const char*>(&version), sizeof version);
   const std::uint64_t placeholder = 0;
   o.write(reinterpret_cast<const char*>(&placeholder), sizeof placeholder);  // the checksum, written last
   Writer w{o};
+  if (!o) w.error = errno != 0 ? errno : EIO;
   for (int d = 0; d < 3; ++d) w.put(static_cast<std::int32_t>(g.n(d)));
   w.put(static_cast<std::int32_t>(s.state().p.ghosts()));
   for (int d = 0; d < 3; ++d) w.put_array(g.axes[d].faces.data(), g.axes[d].faces.size());
@@ -146,9 +153,26 @@ void write_checkpoint(const std::filesystem::path& file, const FlowSolver& s, co
     w.put(static_cast<std::uint8_t>(m.started ? 1 : 0));
     for (const auto& v : m.sum) w.put_array(v.data(), v.size());
   }
-  o.seekp(checksum_offset);
-  o.write(reinterpret_cast<const char*>(&w.sum.h), sizeof w.sum.h);
-  if (!o) throw RuntimeError(fmt::format("cannot write checkpoint {}", file.string()));
+  // the eddy viscosity of the last stage (version 4): the interior cells, i fastest
+  const Field* nu_t = s.eddy_viscosity();
+  w.put(static_cast<std::uint8_t>(nu_t ? 1 : 0));
+  if (nu_t) {
+    const auto& n = nu_t->n();
+    for (int d = 0; d < 3; ++d) w.put(static_cast<std::int32_t>(n[d]));
+    std::vector<double> row(static_cast<std::size_t>(n[0]));
+    for (int k = 0; k < n[2]; ++k)
+      for (int j = 0; j < n[1]; ++j) {
+        for (int i = 0; i < n[0]; ++i) row[static_cast<std::size_t>(i)] = (*nu_t)(i, j, k);
+        w.put_array(row.data(), row.size());
+      }
+  }
+  if (o) {
+    o.seekp(checksum_offset);
+    o.write(reinterpret_cast<const char*>(&w.sum.h), sizeof w.sum.h);
+    if (!o && w.error == 0) w.error = errno != 0 ? errno : EIO;
+  }
+  if (w.error != 0)
+    throw RuntimeError(ErrorContext{.file = file.string(), .detail = "cannot write checkpoint: " + std::string(std::strerror(w.error))});
   aw.commit();
 }
 
@@ -186,6 +210,22 @@ void read_checkpoint(const std::filesystem::path& file, FlowSolver& s, FieldStat
       r.get_array(v.data(), v.size());
     }
   }
+  // the eddy viscosity of the last stage (version 4)
+  std::optional<Field> nu_t;
+  if (r.version >= first_with_nu_t && r.get<std::uint8_t>() == 1) {
+    std::array<int, 3> n{};
+    for (int d = 0; d < 3; ++d) n[d] = r.get<std::int32_t>();
+    if (n != st.p.n())
+      r.fail(fmt::format("eddy viscosity block of {}x{}x{} cells, expected {}x{}x{}", n[0], n[1], n[2], st.p.n()[0],
+                         st.p.n()[1], st.p.n()[2]));
+    nu_t.emplace(n, 0);
+    std::vector<double> row(static_cast<std::size_t>(n[0]));
+    for (int k = 0; k < n[2]; ++k)
+      for (int j = 0; j < n[1]; ++j) {
+        r.get_array(row.data(), row.size());
+        for (int i = 0; i < n[0]; ++i) (*nu_t)(i, j, k) = row[static_cast<std::size_t>(i)];
+      }
+  }
   r.verify_end();  // everything read and checked before the state changes
   for (int c = 0; c < 4; ++c) {
     Field& f = c < 3 ? st.u[c] : st.p;
@@ -194,6 +234,16 @@ void read_checkpoint(const std::filesystem::path& file, FlowSolver& s, FieldStat
   st.step = step;
   st.time = time;
   st.dt = dt;
+  // ν_t: restored for a case with a model; a case without one ignores it; a model but no ν_t in the
+  // file (version 3 or older, or written without a model): ν_eff = ν until the first stage computes it
+  if (s.eddy_viscosity()) {
+    if (nu_t)
+      s.restore_eddy_viscosity(*nu_t);
+    else
+      log::warn("checkpoint {} holds no eddy viscosity (version {} or written without a subgrid model): the first "
+                "step's viscous limit uses nu alone",
+                file.string(), r.version);
+  }
   if (stats && stats->enabled()) {
     // sums in the file but statistics.start_s now after the checkpoint's time (e.g. a restart that
     // changes the subgrid model of a developed flow): the old averages are dropped

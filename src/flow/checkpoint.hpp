@@ -13,6 +13,15 @@
 // after it); read_checkpoint() verifies it, and that nothing follows the last field, before changing
 // anything: "<file>: ... (checksum mismatch: the file is corrupt or truncated)". Versions 1 and 2
 // (no checksum) are still read.
+// Version 4 (written now) appends the eddy viscosity nu_t of the last Runge–Kutta stage (m^2/s,
+// cell centres): u8 present (1 when the solver has an eddy-viscosity model); when 1: i32 nx, ny,
+// nz, then the nx*ny*nz interior values, i fastest. read_checkpoint() restores it
+// (FlowSolver::restore_eddy_viscosity), so the first step after a restart sees the viscous limit of
+// nu + nu_t the uninterrupted run sees; a case without a model ignores it; a case with a model
+// reading a file without nu_t (version 1 to 3, or written without a model) warns once that the
+// first step's viscous limit uses nu alone.
+// A failed write is a one-line RuntimeError naming the file and the cause (strerror, e.g. "No space
+// left on device"); the previous checkpoint is left as it was (atomic write).
 // write_checkpoint() first removes the stale temporaries of writers that were killed before their
 // commit (remove_stale_temporaries(), core/atomic_file.hpp) from the checkpoint's folder.
 // A checkpoint of a different grid (sizes or any face coordinate) is rejected with InputError

@@ -336,6 +336,27 @@ RunResult run_flow_case(const RunOptions& opt) {
   result.output_dir = dir;
   result.status = "completed";
   std::string failure;
+  // A write of the run's outputs; one that fails (a full disk: RuntimeError naming the file and the
+  // cause) fails the run with its message, status "failed". After a failure (or a blow-up) writes are
+  // best effort: a second error is logged, never thrown over the first. Returns whether it worked.
+  auto guarded_write = [&](auto&& write) {
+    try {
+      write();
+      return true;
+    } catch (const RuntimeError& e) {
+      if (failure.empty()) {
+        // this run's checkpoint, or the one it restarted from (a fresh run's old file is not its own)
+        failure = last_checkpoint_step > start_step || opt.restart
+                      ? fmt::format("{}; stopped at step {}, the last checkpoint ({}, step {}) is kept", e.what(), st.step,
+                                    checkpoint.string(), last_checkpoint_step)
+                      : fmt::format("{}; stopped at step {}, no checkpoint written", e.what(), st.step);
+        result.status = "failed";
+      } else {
+        log::warn("after the failure, not written either: {}", e.what());
+      }
+      return false;
+    }
+  };
   StepLimits lim = solver.limits();  // of the current velocity; recomputed once after each step
   while (st.time < t_end - eps) {
     if (c.time.max_steps > 0 && st.step >= c.time.max_steps) break;
@@ -357,18 +378,18 @@ RunResult run_flow_case(const RunOptions& opt) {
     }
     record_step(c, solver, imm, force_reference, statistics, dt, lim_step, cfl, ke, wall(), out);
     if (c.output.vtk && st.time >= next_vtk - eps) {
-      write_fields(c, solver, imm, out);
+      if (!guarded_write([&] { write_fields(c, solver, imm, out); })) break;
       while (next_vtk <= st.time + eps) next_vtk += c.output.vtk_interval;
     }
     const bool ck_steps = c.output.checkpoint_every > 0 && st.step % c.output.checkpoint_every == 0;
     if (ck_steps || wall() - last_checkpoint_wall > c.output.checkpoint_wall_interval) {
-      write_checkpoint(checkpoint, solver, &statistics);
+      if (!guarded_write([&] { write_checkpoint(checkpoint, solver, &statistics); })) break;
       last_checkpoint_wall = wall();
       last_checkpoint_step = st.step;
-      write_tables(out);
+      if (!guarded_write([&] { write_tables(out); })) break;
       last_table_wall = wall();
     } else if (wall() - last_table_wall > 10.0) {
-      write_tables(out);
+      if (!guarded_write([&] { write_tables(out); })) break;
       last_table_wall = wall();
     }
     if (progress)
@@ -379,21 +400,25 @@ RunResult run_flow_case(const RunOptions& opt) {
 
   // 5. final outputs: a blow-up keeps the last good checkpoint and writes no fields; a run stopped
   //    before t_end (interrupt, time.max_steps) writes its checkpoint but no extra samples, so that
-  //    the resumed run's outputs are an uninterrupted run's, row for row
+  //    the resumed run's outputs are an uninterrupted run's, row for row; a failed write keeps the
+  //    previous checkpoint, and the tables and summary.json ("failed", the error) are best effort
   result.wall_s = wall();
-  if (result.status != "blow-up") write_checkpoint(checkpoint, solver, &statistics);
-  if (st.time >= t_end - eps) {
+  if (failure.empty()) guarded_write([&] { write_checkpoint(checkpoint, solver, &statistics); });
+  if (failure.empty() && st.time >= t_end - eps) {
     if (!c.probes.empty() && (out.probes.empty() || out.probes[0].rows.empty() ||
                               out.probes[0].rows.back()[0] != static_cast<double>(st.step)))
       sample_probes(c, solver, out);
-    if (c.output.vtk && (out.pvd->entries().empty() || out.pvd->entries().back().time < st.time)) write_fields(c, solver, imm, out);
+    if (c.output.vtk && (out.pvd->entries().empty() || out.pvd->entries().back().time < st.time))
+      guarded_write([&] { write_fields(c, solver, imm, out); });
   }
-  write_tables(out);
+  guarded_write([&] { write_tables(out); });
   result.steps = st.step - start_step;
   result.final_step = st.step;
   result.time = st.time;
   result.ns_per_cell_step = result.steps > 0 ? 1e9 * result.wall_s / (static_cast<double>(c.grid.cells()) * result.steps) : 0.0;
-  write_file_atomic(dir / "summary.json", summary_json(c, solver, result, out, force_reference, failure).dump(2) + "\n");
+  guarded_write([&] {
+    write_file_atomic(dir / "summary.json", summary_json(c, solver, result, out, force_reference, failure).dump(2) + "\n");
+  });
   if (!failure.empty()) throw RuntimeError(failure);
   log::info("{}: {} steps to t = {:.6g} s in {:.2f} s ({:.1f} ns/cell/step); outputs in {}", result.status,
             result.steps, st.time, result.wall_s, result.ns_per_cell_step, dir.string());

@@ -55,6 +55,19 @@ void FlowSolver::set_forcing(std::unique_ptr<ForcingHook> hook) {
 
 void FlowSolver::fill_viscosity() {
   nu_model_->compute(grid_, state_.u, nu_t_);
+  fill_effective_viscosity();
+}
+
+void FlowSolver::restore_eddy_viscosity(const Field& nu_t) {
+  if (!nu_model_) throw RuntimeError("flow: restore_eddy_viscosity without an eddy-viscosity model");
+  if (nu_t.n() != nu_t_.n())
+    throw RuntimeError(fmt::format("flow: eddy viscosity of {}x{}x{} cells restored into a block of {}x{}x{}", nu_t.n()[0],
+                                   nu_t.n()[1], nu_t.n()[2], nu_t_.n()[0], nu_t_.n()[1], nu_t_.n()[2]));
+  for_each(block_.interior(), [&](int i, int j, int k) { nu_t_(i, j, k) = nu_t(i, j, k); });
+  fill_effective_viscosity();
+}
+
+void FlowSolver::fill_effective_viscosity() {
   const double nu = settings_.nu;
   auto e = nu_eff_.view();
   auto t = nu_t_.view();

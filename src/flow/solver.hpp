@@ -101,6 +101,12 @@ class FlowSolver {
   // The subgrid model's coefficient in the last stage: 0 without a model (DNS), NaN for a model
   // that has none.
   double eddy_viscosity_coefficient() const { return nu_model_ ? nu_model_->coefficient() : 0.0; }
+  // Restore nu_t (m^2/s, cell centres; the interior of `nu_t` is read, the block's cells) as the
+  // model left it in the last stage before a checkpoint, and nu_eff = nu + nu_t with its boundary
+  // ghosts as fill_viscosity() sets them, so that limits() of a restart equal those of the
+  // uninterrupted run. Only with an eddy-viscosity model (RuntimeError otherwise, or when the
+  // sizes differ).
+  void restore_eddy_viscosity(const Field& nu_t);
 
   // Apply the boundary conditions to the current velocity, balance the outflow and project it onto
   // divergence-free fields (for initial conditions). The pressure is not changed.
@@ -125,7 +131,8 @@ class FlowSolver {
 
  private:
   void stage(int k, double dt);
-  void fill_viscosity();
+  void fill_viscosity();            // nu_t from the model, then fill_effective_viscosity()
+  void fill_effective_viscosity();  // nu_eff = nu + nu_t in the interior, boundary ghosts
 
   Grid grid_;
   BoundarySet bc_;

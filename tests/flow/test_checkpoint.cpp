@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <memory>
 #include <filesystem>
 #include <fstream>
 
@@ -13,6 +15,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "flow/sgs_models.hpp"
 
 using namespace fast::flow;
 namespace fs = std::filesystem;
@@ -142,4 +145,75 @@ TEST(Checkpoint, StaleTemporariesOfDeadWritersAreRemoved) {
   EXPECT_TRUE(fs::exists(other));
   EXPECT_TRUE(fs::exists(dir / "checkpoint.bin"));
   fs::remove_all(dir);
+}
+
+namespace {
+// A 4 x 5 x 6 periodic solver with the Vreman model and a sheared, noisy velocity; with `steps` > 0
+// it has taken that many steps, so that ν_t holds the model's value of the last stage.
+std::unique_ptr<FlowSolver> vreman_solver(bool model, int steps) {
+  SolverSettings set;
+  set.nu = 1e-5;
+  auto s = std::make_unique<FlowSolver>(grid(4), BoundarySet{}, set);
+  if (model) s->set_eddy_viscosity(std::make_unique<VremanModel>(VremanSettings{.constant = 0.3}));
+  double x = 0.3;
+  for (int c = 0; c < 3; ++c)
+    for (double& v : s->state().u[c].storage()) v = (x = std::fmod(x * 7.31 + 0.123, 1.0)) - 0.5;
+  s->project_initial();
+  for (int n = 0; n < steps; ++n) s->step(1e-3);
+  return s;
+}
+// The viscous limit of ν alone on grid(4): fourier / (ν Σ 1/w²), uniform widths 1/4, 1/5, 1/6.
+double viscous_limit_of_nu(const FlowSolver& s) {
+  return s.settings().fourier / (s.settings().nu * (16.0 + 25.0 + 36.0));
+}
+// 64-bit FNV-1a (the checkpoint's checksum), written out here from its definition.
+std::uint64_t fnv1a(const std::string& bytes) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char b : bytes) h = (h ^ b) * 1099511628211ull;
+  return h;
+}
+}  // namespace
+
+// Version 4 stores ν_t: a solver with the model reads back the ν_eff = ν + ν_t of the writer (the
+// viscous limit of the uninterrupted run, which ν alone would overstate), a solver without a model
+// ignores it, and a file without ν_t (written without a model, or version 3) leaves ν alone.
+TEST(Checkpoint, EddyViscosityIsRestoredWithTheModelAndIgnoredWithout) {
+  const fs::path file = fs::temp_directory_path() / ("fast_flow_test_nu_t_" + std::to_string(::getpid()) + ".bin");
+  auto a = vreman_solver(true, 2);
+  const double written = a->limits().viscous;
+  ASSERT_LT(written, 0.5 * viscous_limit_of_nu(*a));  // ν_t dominates: the test can tell the two apart
+  write_checkpoint(file, *a);
+
+  auto b = vreman_solver(true, 0);
+  EXPECT_DOUBLE_EQ(b->limits().viscous, viscous_limit_of_nu(*b));  // fresh: ν alone
+  read_checkpoint(file, *b);
+  EXPECT_EQ(b->limits().viscous, written);
+  const Field &ea = *a->effective_viscosity(), &eb = *b->effective_viscosity();
+  for (int k = -1; k <= 6; ++k)  // interior and boundary ghosts
+    for (int j = -1; j <= 5; ++j)
+      for (int i = -1; i <= 4; ++i) EXPECT_EQ(eb(i, j, k), ea(i, j, k)) << i << " " << j << " " << k;
+
+  auto none = vreman_solver(false, 0);
+  read_checkpoint(file, *none);  // no model: the block is read (checksum) and ignored
+  EXPECT_EQ(none->state().u[0](1, 2, 3), a->state().u[0](1, 2, 3));
+  EXPECT_DOUBLE_EQ(none->limits().viscous, viscous_limit_of_nu(*none));
+
+  // written without a model (ν_t flag 0): a reader with the model keeps ν alone
+  write_checkpoint(file, *none);
+  auto c = vreman_solver(true, 0);
+  read_checkpoint(file, *c);
+  EXPECT_DOUBLE_EQ(c->limits().viscous, viscous_limit_of_nu(*c));
+  // the same as version 3: without the ν_t flag, version field 3, checksum recomputed; still read
+  std::string v3 = fast::read_file(file);
+  v3.pop_back();
+  const std::uint32_t three = 3;
+  std::memcpy(v3.data() + 8, &three, 4);
+  const std::uint64_t sum = fnv1a(v3.substr(20));
+  std::memcpy(v3.data() + 12, &sum, 8);
+  fast::write_file_atomic(file, v3);
+  auto d = vreman_solver(true, 0);
+  read_checkpoint(file, *d);
+  EXPECT_EQ(d->state().u[0](1, 2, 3), a->state().u[0](1, 2, 3));
+  EXPECT_DOUBLE_EQ(d->limits().viscous, viscous_limit_of_nu(*d));
+  fs::remove(file);
 }

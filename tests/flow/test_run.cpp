@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -418,4 +419,104 @@ TEST(Run, LastAdaptiveStepsShareTheRemainder) {
     EXPECT_GE(h.rows[n - 1][cdt], 0.5 * before * (1 - 1e-9)) << end;
     EXPECT_NEAR(h.rows[n - 1][h.column("t")], r.time, 0.0);
   }
+}
+
+// An LES run (Vreman, adaptive Δt) stopped at step 7 and continued with --restart: the checkpoint
+// carries ν_t, so the restarted run's first Δt sees the viscous limit of ν + ν_t the uninterrupted
+// run saw (not the one of ν alone, Δt_viscous ν_t/ν times longer): the dt_viscous and dt columns
+// agree row for row and the final checkpoints are byte-identical. The constant is large enough that
+// the viscous limit binds (dt = dt_viscous in the rows), so a wrong limit changes the steps taken.
+TEST(Run, RestartedLesRunKeepsTheViscousLimitOfTheEddyViscosity) {
+  TempDir d("restart_les");
+  const std::vector<std::string> les{"les.model=\"vreman\"", "les.constant=0.8", "output.vtk=false"};
+  run_flow_case(options(d, "full", les));
+  std::vector<std::string> first = les;
+  first.push_back("time.max_steps=7");
+  run_flow_case(options(d, "split", first));
+  RunOptions again = options(d, "split", les);
+  again.restart = true;
+  run_flow_case(again);
+  const auto full = fast::read_csv(d.path / "full/history.csv"), split = fast::read_csv(d.path / "split/history.csv");
+  ASSERT_EQ(split.rows.size(), full.rows.size());
+  ASSERT_GT(full.rows.size(), 8u);
+  const std::size_t cv = full.column("dt_viscous"), cdt = full.column("dt"), cc = full.column("dt_convective");
+  // the restarted step (row 7): the viscous limit binds there, so ν alone would change its Δt
+  EXPECT_LT(full.rows[7][cv], full.rows[7][cc]);
+  EXPECT_EQ(full.rows[7][cdt], full.rows[7][cv]);
+  for (std::size_t r = 0; r < full.rows.size(); ++r) {
+    EXPECT_EQ(split.rows[r][cv], full.rows[r][cv]) << "row " << r;
+    EXPECT_EQ(split.rows[r][cdt], full.rows[r][cdt]) << "row " << r;
+  }
+  EXPECT_EQ(fast::read_file(d.path / "full/checkpoint.bin"), fast::read_file(d.path / "split/checkpoint.bin"));
+}
+
+namespace {
+// FAST_FAULT_FULL_DISK set for the scope of one test (docs/reliability.md).
+struct FullDiskFault {
+  explicit FullDiskFault(const char* spec) { ::setenv("FAST_FAULT_FULL_DISK", spec, 1); }
+  ~FullDiskFault() { ::unsetenv("FAST_FAULT_FULL_DISK"); }
+};
+}  // namespace
+
+// The disk fills up at the third checkpoint (step 6 of checkpoint_every = 2): the run stops with a
+// one-line RuntimeError naming the file and the cause; history.csv holds the rows up to step 6,
+// summary.json says "failed" with the error, and the checkpoint of step 4 is intact: byte-identical
+// to that of a run stopped cleanly at step 4, and a restart from it completes the run.
+TEST(Run, FailedCheckpointWriteStopsWithTheCauseAndRecordsWhy) {
+  TempDir d("full_disk");
+  const std::vector<std::string> every{"output.checkpoint_every=2", "output.vtk=false"};
+  std::vector<std::string> clean = every;
+  clean.push_back("time.max_steps=4");
+  run_flow_case(options(d, "clean", clean));
+  RunOptions o = options(d, "out", every);
+  std::string message;
+  {
+    FullDiskFault fault("checkpoint.bin:3");
+    try {
+      run_flow_case(o);
+      ADD_FAILURE() << "expected a RuntimeError";
+    } catch (const fast::RuntimeError& e) {
+      message = e.what();
+    }
+  }
+  const fs::path out = d.path / "out";
+  EXPECT_NE(message.find((out / "checkpoint.bin").string() + ": cannot write checkpoint: No space left on device"),
+            std::string::npos)
+      << message;
+  EXPECT_NE(message.find("stopped at step 6"), std::string::npos) << message;
+  EXPECT_NE(message.find("step 4) is kept"), std::string::npos) << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos);
+  const auto j = nlohmann::json::parse(fast::read_file(out / "summary.json"));
+  EXPECT_EQ(j["status"], "failed");
+  EXPECT_EQ(j["error"], message);
+  EXPECT_EQ(j["final_step"].get<int>(), 6);
+  const auto h = fast::read_csv(out / "history.csv");
+  ASSERT_EQ(h.rows.size(), 6u);
+  for (std::size_t r = 0; r < h.rows.size(); ++r) EXPECT_EQ(h.rows[r][0], static_cast<double>(r + 1));
+  EXPECT_EQ(fast::read_file(out / "checkpoint.bin"), fast::read_file(d.path / "clean/checkpoint.bin"));
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+  RunOptions again = options(d, "out", every);
+  again.restart = true;
+  RunResult r = run_flow_case(again);
+  EXPECT_EQ(r.status, "completed");
+  EXPECT_EQ(fast::read_csv(out / "history.csv").rows.front()[0], 1.0);
+}
+
+// When summary.json cannot be written either (the disk still full), the error thrown is the first
+// one, the checkpoint's, not the summary's.
+TEST(Run, AFailureWhileRecordingAFailureKeepsTheFirstError) {
+  TempDir d("full_disk_twice");
+  RunOptions o = options(d, "out", {"output.checkpoint_every=2", "output.vtk=false"});
+  FullDiskFault fault("checkpoint.bin:2,summary.json:1,history.csv:2");
+  try {
+    run_flow_case(o);
+    FAIL() << "expected a RuntimeError";
+  } catch (const fast::RuntimeError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("checkpoint.bin: cannot write checkpoint: No space left on device"), std::string::npos) << m;
+    EXPECT_EQ(m.find("summary.json"), std::string::npos) << m;
+  }
+  EXPECT_FALSE(fs::exists(d.path / "out/summary.json"));
+  EXPECT_EQ(fast::read_csv(d.path / "out/history.csv").rows.size(), 2u);  // written at step 2, not after
 }
