@@ -240,9 +240,9 @@ void read_checkpoint(const std::filesystem::path& file, FlowSolver& s, FieldStat
     if (nu_t)
       s.restore_eddy_viscosity(*nu_t);
     else
-      log::warn("checkpoint {} holds no eddy viscosity (version {} or written without a subgrid model): the first "
-                "step's viscous limit uses nu alone",
-                file.string(), r.version);
+      log::warn("checkpoint {} holds no eddy viscosity ({}): the first step's viscous limit uses nu alone", file.string(),
+                r.version < first_with_nu_t ? fmt::format("format version {}", r.version)
+                                            : std::string("written without a subgrid model"));
   }
   if (stats && stats->enabled()) {
     // sums in the file but statistics.start_s now after the checkpoint's time (e.g. a restart that

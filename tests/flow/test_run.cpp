@@ -424,11 +424,13 @@ TEST(Run, LastAdaptiveStepsShareTheRemainder) {
 // An LES run (Vreman, adaptive Δt) stopped at step 7 and continued with --restart: the checkpoint
 // carries ν_t, so the restarted run's first Δt sees the viscous limit of ν + ν_t the uninterrupted
 // run saw (not the one of ν alone, Δt_viscous ν_t/ν times longer): the dt_viscous and dt columns
-// agree row for row and the final checkpoints are byte-identical. The constant is large enough that
-// the viscous limit binds (dt = dt_viscous in the rows), so a wrong limit changes the steps taken.
+// agree row for row and the final checkpoints are byte-identical. The constant and the Fourier target
+// make the viscous limit of ν + ν_t bind at the restarted step (that of ν alone would not), so a
+// wrong limit changes the steps taken.
 TEST(Run, RestartedLesRunKeepsTheViscousLimitOfTheEddyViscosity) {
   TempDir d("restart_les");
-  const std::vector<std::string> les{"les.model=\"vreman\"", "les.constant=0.8", "output.vtk=false"};
+  const std::vector<std::string> les{"les.model=\"vreman\"", "les.constant=0.8", "time.fourier=0.05",
+                                     "output.vtk=false"};
   run_flow_case(options(d, "full", les));
   std::vector<std::string> first = les;
   first.push_back("time.max_steps=7");
