@@ -226,6 +226,7 @@ TEST(FieldStatistics, CheckpointCarriesTheSumsAndOldCheckpointsStillRead) {
   std::string bytes = fast::read_file(file);
   bytes[8] = 1;                            // u32 version at offset 8 (little-endian)
   bytes.erase(12, 8);                      // the u64 checksum of version 3
+  bytes.pop_back();                        // the u8 "no eddy viscosity" flag of version 4
   bytes.pop_back();                        // the u8 "no statistics" flag of version 2
   fast::write_file_atomic(file, bytes);
   FieldStatistics fresh(enabled_spec(), g);
