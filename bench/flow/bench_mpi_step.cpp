@@ -10,6 +10,8 @@
 #include <cstring>
 #include <cstdlib>
 
+#include "flow/poisson_pencil.hpp"
+#include "flow/projection.hpp"
 #include "flow/solver.hpp"
 
 using namespace fast::flow;
@@ -49,11 +51,28 @@ int main(int argc, char** argv) {
   MPI_Barrier(MPI_COMM_WORLD);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double halo = static_cast<double>(b.reducer.halo_bytes_sent() - halo0) / steps;
+  const auto& tm = s.timings();
+  const double per = 1e9 / (static_cast<double>(b.cells()) * static_cast<double>(tm.steps));
+  if (b.reducer.rank() == 0)
+    std::printf("rank 0 split, ns per own cell and step (warm-up included): momentum %.1f, pressure %.1f, other %.1f\n",
+                tm.momentum_s * per, tm.pressure_s * per, tm.other_s * per);
   if (b.reducer.rank() == 0)
     std::printf("ranks %d (pencils %d x %d), %d^3, %d steps: %.1f ns/cell/step; per rank per step: halos %.2f MB, "
                 "transposes %.2f MB; pressure %s\n",
                 b.reducer.ranks(), b.ranks[1], b.ranks[2], n, steps, 1e9 * wall / (1.0 * n * n * n * steps),
                 halo / 1e6, s.pressure_bytes_sent_per_step() / 1e6, s.pressure_method().c_str());
+  // the pencil pressure solver alone on this decomposition (also on one rank, where the step uses
+  // the fused-plan solver)
+  PencilPoisson pencil(make_poisson_axes(s.grid(), s.boundaries()), b);
+  std::vector<double> f(pencil.local_size());
+  for (std::size_t q = 0; q < f.size(); ++q) f[q] = std::sin(0.001 * static_cast<double>(q));
+  pencil.solve(f);
+  MPI_Barrier(MPI_COMM_WORLD);
+  const auto t1 = std::chrono::steady_clock::now();
+  for (int k = 0; k < 5; ++k) pencil.solve(f);
+  const double solve = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count() / 5;
+  if (b.reducer.rank() == 0)
+    std::printf("pencil solve: %.1f ns per own cell (%.3f s)\n", 1e9 * solve / static_cast<double>(b.cells()), solve);
   MPI_Finalize();
   return 0;
 }

@@ -75,7 +75,7 @@ struct PencilPoisson::Line {
 
 // The exchange between two pencil layouts among the ranks of one communicator: this rank sends
 // each peer the cells of its own block that fall in the peer's block of the other layout.
-// Blocks are boxes of global indices; both sides walk a box in the same (z, y, x) order.
+// Blocks are boxes of global indices; both sides walk a box in the same (z, y, x) order, row by row.
 struct PencilPoisson::Transposer {
   MPI_Comm comm = MPI_COMM_NULL;
   int size = 1, rank = 0;
@@ -120,16 +120,19 @@ struct PencilPoisson::Transposer {
     send.resize(static_cast<std::size_t>(s));
     recv.resize(static_cast<std::size_t>(r));
   }
+  // f(j, k, i0, i1) for every (j, k) row of the box, in (z, y) order
   template <class F>
-  static void walk(const Box& b, F&& f) {
+  static void walk_rows(const Box& b, F&& f) {
+    if (b.size() == 0) return;
     for (int k = b.lo[2]; k < b.hi[2]; ++k)
-      for (int j = b.lo[1]; j < b.hi[1]; ++j)
-        for (int i = b.lo[0]; i < b.hi[0]; ++i) f(i, j, k);
+      for (int j = b.lo[1]; j < b.hi[1]; ++j) f(j, k, b.lo[0], b.hi[0]);
   }
   // forward: layout a -> b; otherwise b -> a (the same boxes, the roles swapped).
-  // in_at / out_at: global (i, j, k) -> offset in the layout of `in` / `out`
+  // in_at / out_at: global (i, j, k) -> offset in the layout of `in` / `out`; in_si / out_si: the
+  // offset of one step along i there
   template <class InAt, class OutAt>
-  void run(const double* in, InAt in_at, double* out, OutAt out_at, bool forward) {
+  void run(const double* in, InAt in_at, std::size_t in_si, double* out, OutAt out_at, std::size_t out_si,
+           bool forward) {
     const auto& pack_box = forward ? from_box : to_box;
     const auto& unpack_box = forward ? to_box : from_box;
     const auto& sc = forward ? send_counts : recv_counts;
@@ -140,7 +143,10 @@ struct PencilPoisson::Transposer {
     std::vector<double>& rb = forward ? recv : send;
     for (int p = 0; p < size; ++p) {
       std::size_t o = static_cast<std::size_t>(sd[p]);
-      walk(pack_box[p], [&](int i, int j, int k) { sb[o++] = in[in_at(i, j, k)]; });
+      walk_rows(pack_box[p], [&](int j, int k, int i0, int i1) {
+        const double* src = in + in_at(i0, j, k);
+        for (int i = 0; i < i1 - i0; ++i) sb[o++] = src[i * in_si];
+      });
     }
     if (size > 1)
       MPI_Alltoallv(sb.data(), sc.data(), sd.data(), MPI_DOUBLE, rb.data(), rc.data(), rd.data(), MPI_DOUBLE, comm);
@@ -148,7 +154,10 @@ struct PencilPoisson::Transposer {
       rb = sb;
     for (int p = 0; p < size; ++p) {
       std::size_t o = static_cast<std::size_t>(rd[p]);
-      walk(unpack_box[p], [&](int i, int j, int k) { out[out_at(i, j, k)] = rb[o++]; });
+      walk_rows(unpack_box[p], [&](int j, int k, int i0, int i1) {
+        double* dst = out + out_at(i0, j, k);
+        for (int i = 0; i < i1 - i0; ++i) dst[i * out_si] = rb[o++];
+      });
     }
   }
   // Doubles sent to other ranks in one run().
@@ -234,11 +243,12 @@ void PencilPoisson::solve(std::span<double> f) {
     return static_cast<std::size_t>(k) +
            static_cast<std::size_t>(nz) * ((j - y0z) + static_cast<std::size_t>(nyz) * (i - x0y));
   };
+  const std::size_t si_y = static_cast<std::size_t>(ny), si_z = static_cast<std::size_t>(nz) * nyz;
   std::copy(f.begin(), f.end(), x_.begin());
   line_[0]->apply(x_.data(), true);
-  xy_->run(x_.data(), at_x, y_.data(), at_y, true);
+  xy_->run(x_.data(), at_x, 1, y_.data(), at_y, si_y, true);
   line_[1]->apply(y_.data(), true);
-  yz_->run(y_.data(), at_y, z_.data(), at_z, true);
+  yz_->run(y_.data(), at_y, si_y, z_.data(), at_z, si_z, true);
   line_[2]->apply(z_.data(), true);
   // the diagonal solve; the zero mode (lambda = 0 in all three) carries the mean: set to zero
   for (int i = 0; i < nxy; ++i)
@@ -251,9 +261,9 @@ void PencilPoisson::solve(std::span<double> f) {
       }
     }
   line_[2]->apply(z_.data(), false);
-  yz_->run(z_.data(), at_z, y_.data(), at_y, false);
+  yz_->run(z_.data(), at_z, si_z, y_.data(), at_y, si_y, false);
   line_[1]->apply(y_.data(), false);
-  xy_->run(y_.data(), at_y, x_.data(), at_x, false);
+  xy_->run(y_.data(), at_y, si_y, x_.data(), at_x, 1, false);
   line_[0]->apply(x_.data(), false);
   std::copy(x_.begin(), x_.end(), f.begin());
 }
