@@ -4,11 +4,24 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
+#include <string>
 
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "flow/run.hpp"
+
+namespace {
+
+// The rank count when started by an MPI launcher (mpirun, srun), from the launcher's environment.
+int launcher_ranks() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE", "MV2_COMM_WORLD_SIZE"})
+    if (const char* s = std::getenv(v)) return std::atoi(s);
+  return 1;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -38,6 +51,16 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   fast::log::set_level(quiet ? fast::log::Level::warn : verbose > 0 ? fast::log::Level::debug : fast::log::Level::info);
+  // several ranks: the solver library runs on x-pencils (docs/flow.md, "The block layer"), but this
+  // executable's outputs (tables, fields, checkpoints) are one rank's; refuse rather than let every
+  // rank write the same folder
+  if (const int ranks = launcher_ranks(); ranks > 1) {
+    std::fprintf(stderr,
+                 "error: fast-flow started on %d MPI ranks: expected 1 (the executable runs on one rank so far; "
+                 "use OpenMP threads, OMP_NUM_THREADS)\n",
+                 ranks);
+    return 2;
+  }
   opt.case_file = case_file;
   opt.output_dir = out_dir;
   opt.progress = !no_progress && !quiet;
