@@ -9,8 +9,8 @@
 //             Drivers take their loop bounds and metrics from the block, never from the global
 //             Grid; kernels never see the decomposition.
 //   Reducer   sum, max and min of per-rank partial values over all ranks: every domain-wide
-//             quantity (Courant number and Δt, kinetic energy, divergence, outflow balance, body
-//             loads, subgrid averages) goes through it. One rank: the identity.
+//             quantity of the solver (Courant number and Δt, kinetic energy, divergence, outflow
+//             balance, body loads) goes through it. One rank: the identity.
 //   exchange_halos(field, block, d)   the ghost layers along d that hold another block's cells or
 //             the periodic image (one rank: the periodic copies). Physical boundary conditions
 //             are separate (flow/boundary.hpp) and apply only on domain faces.
@@ -31,7 +31,7 @@
 
 namespace fast::flow {
 
-struct Communicator;  // the MPI communicator of a decomposition (block.cpp; MPI stays out of headers)
+struct Communicator;  // the MPI communicator of a decomposition (communicator.hpp; MPI stays out of headers)
 
 // Combines per-rank partial results over all ranks of the run.
 class Reducer {

@@ -53,14 +53,8 @@
 //   PoissonPlanning::estimate a solve is bitwise reproducible for a given thread count.
 // Measured speed and accuracy: docs/performance-poisson.md, docs/validation/poisson.md.
 //
-// MPI (a later issue), how this layout extends: with a 2-D pencil decomposition (as in 2DECOMP&FFT
-//   or CaNS) each rank holds x-pencils (all of x, a block of y and z). Forward: transform along x
-//   (FFT/DCT/dgemm, all local), transpose x->y pencils (all-to-all in the y-row communicator),
-//   transform along y, transpose y->z pencils, then the tridiagonal solve along z, all local, one
-//   per (kx, ky) pair the rank owns; the inverse runs back z->y->x. The tridiagonal direction is
-//   therefore best the last one transposed to (z here); the per-direction kernels used below
-//   already work direction by direction on strided pencils, so each becomes a local call between
-//   two transposes. The multi-dimensional FFTW plan becomes one 1-D plan per direction.
+// Several MPI ranks: PencilPoisson (poisson_pencil.hpp) solves the same problem on x-pencils with
+//   transposes; this solver is the one-rank path (its fused plans are faster) and its reference.
 
 #include <array>
 #include <memory>
