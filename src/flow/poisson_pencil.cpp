@@ -75,7 +75,7 @@ struct PencilPoisson::Line {
 
 // The exchange between two pencil layouts among the ranks of one communicator: this rank sends
 // each peer the cells of its own block that fall in the peer's block of the other layout.
-// Blocks are boxes of global indices; both sides walk a box in the same (z, y, x) order, row by row.
+// Blocks are boxes of global indices; both sides walk a box in the same order (Transposer::inner).
 struct PencilPoisson::Transposer {
   MPI_Comm comm = MPI_COMM_NULL;
   int size = 1, rank = 0;
@@ -120,18 +120,31 @@ struct PencilPoisson::Transposer {
     send.resize(static_cast<std::size_t>(s));
     recv.resize(static_cast<std::size_t>(r));
   }
-  // f(j, k, i0, i1) for every (j, k) row of the box, in (z, y) order
+  // The direction walked innermost (the same on both sides of every exchange): the one that is
+  // contiguous in the source layout of the forward exchange, so that reads are sequential and the
+  // writes of the other layout stride by one pencil line, not by a whole plane.
+  int inner = 0;
+
+  // f(idx, count): every run of the box along `inner`, starting at global index idx, in a fixed
+  // order of the other two directions (the slower one outer)
   template <class F>
-  static void walk_rows(const Box& b, F&& f) {
+  void walk_runs(const Box& b, F&& f) const {
     if (b.size() == 0) return;
-    for (int k = b.lo[2]; k < b.hi[2]; ++k)
-      for (int j = b.lo[1]; j < b.hi[1]; ++j) f(j, k, b.lo[0], b.hi[0]);
+    const int a = inner == 2 ? 1 : 2, c = inner == 0 ? 1 : 0;  // outer, middle
+    for (int p = b.lo[a]; p < b.hi[a]; ++p)
+      for (int q = b.lo[c]; q < b.hi[c]; ++q) {
+        std::array<int, 3> idx{};
+        idx[a] = p;
+        idx[c] = q;
+        idx[inner] = b.lo[inner];
+        f(idx, b.hi[inner] - b.lo[inner]);
+      }
   }
-  // forward: layout a -> b; otherwise b -> a (the same boxes, the roles swapped).
-  // in_at / out_at: global (i, j, k) -> offset in the layout of `in` / `out`; in_si / out_si: the
-  // offset of one step along i there
+  // forward: layout a -> b; otherwise b -> a (the same boxes, the roles swapped). in_at / out_at:
+  // global (i, j, k) -> offset in the layout of `in` / `out`; in_step / out_step: the offset of
+  // one step along `inner` there.
   template <class InAt, class OutAt>
-  void run(const double* in, InAt in_at, std::size_t in_si, double* out, OutAt out_at, std::size_t out_si,
+  void run(const double* in, InAt in_at, std::size_t in_step, double* out, OutAt out_at, std::size_t out_step,
            bool forward) {
     const auto& pack_box = forward ? from_box : to_box;
     const auto& unpack_box = forward ? to_box : from_box;
@@ -142,10 +155,10 @@ struct PencilPoisson::Transposer {
     std::vector<double>& sb = forward ? send : recv;
     std::vector<double>& rb = forward ? recv : send;
     for (int p = 0; p < size; ++p) {
-      std::size_t o = static_cast<std::size_t>(sd[p]);
-      walk_rows(pack_box[p], [&](int j, int k, int i0, int i1) {
-        const double* src = in + in_at(i0, j, k);
-        for (int i = 0; i < i1 - i0; ++i) sb[o++] = src[i * in_si];
+      double* o = sb.data() + sd[p];
+      walk_runs(pack_box[p], [&](const std::array<int, 3>& x, int count) {
+        const double* src = in + in_at(x[0], x[1], x[2]);
+        for (int t = 0; t < count; ++t) *o++ = src[t * in_step];
       });
     }
     if (size > 1)
@@ -153,10 +166,10 @@ struct PencilPoisson::Transposer {
     else
       rb = sb;
     for (int p = 0; p < size; ++p) {
-      std::size_t o = static_cast<std::size_t>(rd[p]);
-      walk_rows(unpack_box[p], [&](int j, int k, int i0, int i1) {
-        double* dst = out + out_at(i0, j, k);
-        for (int i = 0; i < i1 - i0; ++i) dst[i * out_si] = rb[o++];
+      const double* o = rb.data() + rd[p];
+      walk_runs(unpack_box[p], [&](const std::array<int, 3>& x, int count) {
+        double* dst = out + out_at(x[0], x[1], x[2]);
+        for (int t = 0; t < count; ++t) dst[t * out_step] = *o++;
       });
     }
   }
@@ -193,6 +206,8 @@ PencilPoisson::PencilPoisson(const std::array<PoissonAxis, 3>& axes, const Block
   // the row (same z range: x <-> y) and column (same x range: y <-> z) communicators
   xy_ = std::make_unique<Transposer>();
   yz_ = std::make_unique<Transposer>();
+  xy_->inner = 0;
+  yz_->inner = 1;
   if (const Communicator* c = block.reducer.communicator(); c && c->size > 1) {
     MPI_Comm_split(c->comm, cz, cy, &xy_->comm);
     MPI_Comm_split(c->comm, cy, cz, &yz_->comm);
@@ -243,12 +258,14 @@ void PencilPoisson::solve(std::span<double> f) {
     return static_cast<std::size_t>(k) +
            static_cast<std::size_t>(nz) * ((j - y0z) + static_cast<std::size_t>(nyz) * (i - x0y));
   };
-  const std::size_t si_y = static_cast<std::size_t>(ny), si_z = static_cast<std::size_t>(nz) * nyz;
+  // steps along x in the x- and y-pencils (the x<->y exchange walks x), along y in the y- and
+  // z-pencils (the y<->z exchange walks y)
+  const std::size_t x_in_y = static_cast<std::size_t>(ny), y_in_z = static_cast<std::size_t>(nz);
   std::copy(f.begin(), f.end(), x_.begin());
   line_[0]->apply(x_.data(), true);
-  xy_->run(x_.data(), at_x, 1, y_.data(), at_y, si_y, true);
+  xy_->run(x_.data(), at_x, 1, y_.data(), at_y, x_in_y, true);
   line_[1]->apply(y_.data(), true);
-  yz_->run(y_.data(), at_y, si_y, z_.data(), at_z, si_z, true);
+  yz_->run(y_.data(), at_y, 1, z_.data(), at_z, y_in_z, true);
   line_[2]->apply(z_.data(), true);
   // the diagonal solve; the zero mode (lambda = 0 in all three) carries the mean: set to zero
   for (int i = 0; i < nxy; ++i)
@@ -261,9 +278,9 @@ void PencilPoisson::solve(std::span<double> f) {
       }
     }
   line_[2]->apply(z_.data(), false);
-  yz_->run(z_.data(), at_z, si_z, y_.data(), at_y, si_y, false);
+  yz_->run(z_.data(), at_z, y_in_z, y_.data(), at_y, 1, false);
   line_[1]->apply(y_.data(), false);
-  xy_->run(y_.data(), at_y, si_y, x_.data(), at_x, 1, false);
+  xy_->run(y_.data(), at_y, x_in_y, x_.data(), at_x, 1, false);
   line_[0]->apply(x_.data(), false);
   std::copy(x_.begin(), x_.end(), f.begin());
 }
