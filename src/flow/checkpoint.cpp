@@ -127,8 +127,8 @@ void write_checkpoint(const std::filesystem::path& file, const FlowSolver& s, co
   errno = 0;
   o.write(magic, 8);
   o.write(reinterpret_cast<const char*>(&version), sizeof version);
-  const std::uint64_t placeholder = 0;
-  o.write(reinterpret_cast<const char*>(&placeholder), sizeof placeholder);  // the checksum, written last
+  const std::uint64_t checksum_slot = 0;  // filled in once the payload is written
+  o.write(reinterpret_cast<const char*>(&checksum_slot), sizeof checksum_slot);  // the checksum, written last
   Writer w{o};
   if (!o) w.error = errno != 0 ? errno : EIO;
   for (int d = 0; d < 3; ++d) w.put(static_cast<std::int32_t>(g.n(d)));

@@ -123,6 +123,18 @@ double column_mean(const fast::CsvTable& t, const std::string& name, double star
   return sum / n;
 }
 
+// The case run in one go into "full", and into "split" stopped at step `stop` and continued
+// with --restart, both with the same overrides.
+void run_full_and_split(const TempDir& d, const std::vector<std::string>& overrides, int stop) {
+  run_flow_case(options(d, "full", overrides));
+  std::vector<std::string> first = overrides;
+  first.push_back("time.max_steps=" + std::to_string(stop));
+  run_flow_case(options(d, "split", first));
+  RunOptions again = options(d, "split", overrides);
+  again.restart = true;
+  run_flow_case(again);
+}
+
 // The largest magnitude in column `name` (a scale for round-off tolerances).
 double column_scale(const fast::CsvTable& t, const std::string& name) {
   double m = 0;
@@ -321,13 +333,7 @@ TEST(Run, ForceCoefficientsAndStatistics) {
 TEST(Run, RestartedOutputsAreTheUninterruptedRowsRowForRow) {
   TempDir d("restart_rows");
   const std::vector<std::string> every{"output.history_every=5", "output.probe_every=5", "output.vtk=false"};
-  run_flow_case(options(d, "full", every));
-  std::vector<std::string> first = every;
-  first.push_back("time.max_steps=7");
-  run_flow_case(options(d, "split", first));
-  RunOptions again = options(d, "split", every);
-  again.restart = true;
-  run_flow_case(again);
+  run_full_and_split(d, every, 7);
   for (const char* table : {"history.csv", "probes/line.csv"}) {
     const auto full = fast::read_csv(d.path / "full" / table), split = fast::read_csv(d.path / "split" / table);
     ASSERT_EQ(split.rows.size(), full.rows.size()) << table;
@@ -431,13 +437,7 @@ TEST(Run, RestartedLesRunKeepsTheViscousLimitOfTheEddyViscosity) {
   TempDir d("restart_les");
   const std::vector<std::string> les{"les.model=\"vreman\"", "les.constant=0.8", "time.fourier=0.05",
                                      "output.vtk=false"};
-  run_flow_case(options(d, "full", les));
-  std::vector<std::string> first = les;
-  first.push_back("time.max_steps=7");
-  run_flow_case(options(d, "split", first));
-  RunOptions again = options(d, "split", les);
-  again.restart = true;
-  run_flow_case(again);
+  run_full_and_split(d, les, 7);
   const auto full = fast::read_csv(d.path / "full/history.csv"), split = fast::read_csv(d.path / "split/history.csv");
   ASSERT_EQ(split.rows.size(), full.rows.size());
   ASSERT_GT(full.rows.size(), 8u);
