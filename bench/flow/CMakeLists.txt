@@ -6,7 +6,7 @@ foreach(src ${benches})
   target_link_libraries(${base} PRIVATE fast_options fast::flow benchmark::benchmark)
 endforeach()
 
-# The validation cases of issue 6 at their finer resolutions (hours of CPU on 2 cores; results in
+# The validation cases of immersed bodies at their finer resolutions (hours of CPU on 2 cores; results in
 # docs/validation/bodies.md and docs/validation/channel.md, which the scripts rewrite):
 #   ninja -C <build> bench-validation-bodies     sphere Re 100/300, cylinder Re 100/3900
 #   ninja -C <build> bench-validation-channel    channel Re_tau 180, Vreman and dynamic Vreman

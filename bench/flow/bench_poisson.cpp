@@ -1,6 +1,6 @@
 // Benchmark of the pressure Poisson solver (src/flow/poisson.hpp), read as ratios to FFTW.
 //
-// Cases (issue 5, item 9):
+// Cases:
 //   stretched: 256 x 128 x 128 cells, Neumann on all faces (a wind-tunnel box), clustered around a
 //              central refinement box in all three directions (uniform inside, growth 1.04 per
 //              cell outside, widths ratio ~ 20 from the core to the ends);

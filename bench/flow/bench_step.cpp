@@ -1,4 +1,4 @@
-// Benchmark of the flow solver's time step (issue 5, item 9): ns per cell per step and bytes per
+// Benchmark of the flow solver's time step: ns per cell per step and bytes per
 // cell on
 //   tgv128       128^3 uniform periodic box, 3-D Taylor–Green vortex at Re = 1600
 //   stretched    256 x 128 x 128 clustered in all three directions (growth <= 1.05), inflow /

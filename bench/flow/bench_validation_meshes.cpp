@@ -1,5 +1,5 @@
 // Generator (not a timing program) of the body meshes of the flow-past-bodies validation cases
-// (issue 6, item 7), committed next to the cases in examples/validation/:
+// committed next to the cases in examples/validation/:
 //   sphere-re100/sphere.stl, sphere-re300/sphere.stl   unit-diameter sphere at the origin
 //                                                       (mesh::uv_sphere, 48 latitude bands x 96 meridians)
 //   cylinder-re100/cylinder.obj                         unit-diameter circular cylinder along z, 256 sides,

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Side-by-side timing of the 3-D Taylor-Green vortex at Re = 1600 (issue 5, item 9): OpenFOAM's
+# Side-by-side timing of the 3-D Taylor-Green vortex at Re = 1600: OpenFOAM's
 # pimpleFoam (Debian 12's `openfoam` package, v1912) on the case in ../shared/peers/openfoam-tgv,
 # then FAST's step on the same grid and thread count, in one go, so that both see the same machine.
 #   bash bench/flow/peer_openfoam.sh [N=128] [THREADS=2] [BUILD_DIR=build]

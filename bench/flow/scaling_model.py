@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Projected strong and weak scaling of fast-flow on x-pencils (issue 13), from the measured
+"""Projected strong and weak scaling of fast-flow on x-pencils, from the measured
 one-core rates and the traffic model that tests/flow/mpi_solver.cpp and mpi_poisson_pencil.cpp
 check against the solver's own byte counts.
 

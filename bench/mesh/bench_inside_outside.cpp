@@ -2,7 +2,7 @@
 // ellipsoid shells, mesh/primitives.hpp) on the paper's 256×128×128 grid, stretched in all three
 // directions around the body; cell centres and the three families of face centres.
 //   OMP_NUM_THREADS=2 build-mesh/bin/bench_inside_outside
-// Target (issue 6): ≤ 5 s for 500k triangles on 256×128×128 with 2 cores.
+// Target: ≤ 5 s for 500k triangles on 256×128×128 with 2 cores.
 #include <omp.h>
 
 #include <chrono>

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Flow past bodies (issue 6, item 7): run the validation cases of examples/validation/{sphere-re100,
+# Flow past bodies: run the validation cases of examples/validation/{sphere-re100,
 # sphere-re300, cylinder-re100, cylinder-re3900} at several resolutions (cells per diameter D) with
 # the real fast-flow, then compute C_d, C_l, St and the recirculation length L_r, a Richardson
 # grid-convergence estimate, and write docs/validation/bodies.md with its SVG plots.

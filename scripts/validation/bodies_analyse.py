@@ -475,7 +475,7 @@ def main():
             q, tol = cfg["target"]
             if q in results[name]:
                 e = abs(results[name][q]["error_pct"])
-                lines += ["", f"Target of issue 6: {q} within {100 * tol:.0f} % at ≤ 40 cells/D — "
+                lines += ["", f"Target: {q} within {100 * tol:.0f} % at ≤ 40 cells/D — "
                               f"{'met' if e <= 100 * tol else 'NOT met'} on the finest grid run "
                               f"({done[0]['res']:g} cells/D: {e:.1f} %)."]
         lines.append("")

@@ -4,7 +4,7 @@
 //   <run>/aero_run.json          the run descriptor (case_builder.hpp)
 //   <run>/output/forces.csv      per step: t, total_Fx, total_Fy, total_Fz, total_Mx, total_My, total_Mz
 //                                (N and N m, CFD axes, moments about the case's reference point, the cg),
-//                                then the same six per body (issue 6); only the total is used here.
+//                                then the same six per body; only the total is used here.
 // Each row is turned into the nine coefficients (coefficients.hpp), the common averaging window is
 // chosen over the six body-axis coefficients (averaging.hpp), and each coefficient gets its mean and
 // standard error. The digest (FNV-1a 64 of forces.csv and the averaging options) makes a repeated

@@ -1,5 +1,5 @@
 #pragma once
-// The block layer of the flow solver (issue 13, item 1): this rank's part of the grid, the halo
+// The block layer of the flow solver: this rank's part of the grid, the halo
 // exchange and the reducer of domain-wide quantities. The launcher of loops is flow/launch.hpp.
 //
 //   Block     the cells this rank owns: global index of its local cell (0, 0, 0) (`offset`), its

@@ -1,5 +1,5 @@
 #pragma once
-// Boundary conditions of the velocity, one per domain face (issue 5, item 5), and the ghost fill
+// Boundary conditions of the velocity, one per domain face, and the ghost fill
 // that realises them on the staggered grid.
 //
 //   periodic   both faces of the direction, ghosts are the periodic images

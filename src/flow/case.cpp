@@ -265,7 +265,7 @@ FlowCase read_case(const Config& cfg) {
 
   c.probes = read_probes(root, c.grid);
 
-  // later stages (issue 6) read their sections here, one call each, into their own member.
+  // later stages read their sections here, one call each, into their own member.
   c.immersed = read_immersed_case(cfg.root(), std::filesystem::path(cfg.origin()).parent_path());
   c.statistics = read_statistics(cfg.root());
 

@@ -1,9 +1,9 @@
 #pragma once
 // The flow case: the editable description of a run, read from a strict TOML file (schema in
-// docs/flow.md), validated completely before any work is done (issue 5, "Bad input").
+// docs/flow.md), validated completely before any work is done.
 //
 // read_case() reads one section per concept, each by its own function; the sections of the
-// immersed-body / LES stage ([[body]], [les], [forces], issue 6) are added as one more call each
+// immersed-body / LES stage ([[body]], [les], [forces]) are added as one more call each
 // in read_case() (case.cpp, "later stages" block), storing into their own member of FlowCase.
 
 #include <array>
@@ -84,7 +84,7 @@ struct FlowCase {
   TimeControl time;
   OutputControl output;
   std::vector<Probe> probes;
-  ImmersedCase immersed;      // [[body]], [les], [forces] (issue 6; empty: no bodies, no model)
+  ImmersedCase immersed;      // [[body]], [les], [forces] (empty: no bodies, no model)
   StatisticsSpec statistics;  // [statistics] (field_statistics.hpp; disabled when absent)
 };
 

@@ -1,5 +1,5 @@
 #pragma once
-// Time-averaged field statistics of a flow run (issue 6, item 7: the channel's mean profile and
+// Time-averaged field statistics of a flow run (the channel's mean profile and
 // Reynolds stresses; the mean fields of a wake).
 //
 // Spec/model/state: StatisticsSpec is the editable [statistics] section of the case (schema in

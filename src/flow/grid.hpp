@@ -1,5 +1,5 @@
 #pragma once
-// Tensor-product Cartesian grid of the flow solver (issue 5, item 1).
+// Tensor-product Cartesian grid of the flow solver.
 //
 // Each direction is an Axis: n cells between n+1 face coordinates, built uniform, from given face
 // coordinates, or clustered around a refinement interval (uniform inside, geometric growth outside

@@ -1,5 +1,5 @@
 #pragma once
-// Extension points of the time step, used by the immersed-body and LES stage (issue 6).
+// Extension points of the time step, used by the immersed-body and LES stage.
 //
 // (a) EddyViscosityModel: called once per Runge–Kutta stage, before the momentum right-hand side,
 //     to fill the subgrid viscosity nu_t (m^2/s) at cell centres; the diffusion term then uses

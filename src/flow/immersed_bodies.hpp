@@ -1,5 +1,5 @@
 #pragma once
-// Immersed bodies of the flow solver (issue 6, items 1–2): closed triangle meshes placed in the CFD
+// Immersed bodies of the flow solver: closed triangle meshes placed in the CFD
 // frame, checked, and turned into a stair-step solid mask of the grid's cells and faces.
 //
 // Placement: p_cfd = R (s p_body) + t, with the scale s (unit conversion, e.g. 0.001 for mm), the

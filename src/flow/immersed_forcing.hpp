@@ -1,5 +1,5 @@
 #pragma once
-// Direct forcing of immersed bodies and their loads (issue 6, items 3–4).
+// Direct forcing of immersed bodies and their loads.
 //
 // DirectForcing (a ForcingHook, flow/hooks.hpp): on every solid face of the stair-step mask the
 // predicted velocity u* is set to the body velocity (zero: bodies are fixed) before the pressure

@@ -1,5 +1,5 @@
 #pragma once
-// The one launcher of the solver's loops over cells (issue 13, item 1). Drivers hand it an index
+// The one launcher of the solver's loops over cells. Drivers hand it an index
 // box (local indices of this rank's block, ghosts allowed) and a kernel; OpenMP threads share the
 // (k, j) rows out statically today, and a GPU back end implements the same three calls.
 //   for_each(box, f)       f(i, j, k) for every index of the box

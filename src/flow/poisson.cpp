@@ -277,9 +277,8 @@ PoissonSolver::PoissonSolver(const std::array<PoissonAxis, 3>& axes, const Poiss
       if (method_[d] == PoissonAxisMethod::automatic && axis_[d].bc == PoissonBoundary::neumann &&
           (best < 0 || eigen_cost(d) >= eigen_cost(best)))
         best = d;
-    // no stretched one: the slowest-varying uniform Neumann direction (measured on 256x128x128,
-    // 1 thread: DCT in x, y + Thomas in z 59 ms against a 3-D DCT 90 ms; FFT x, y + Thomas z 28 ms
-    // against FFT x, y + DCT z 56 ms)
+    // no stretched one: the slowest-varying uniform Neumann direction (faster than a DCT there:
+    // docs/performance-poisson.md)
     for (int d = 2; d >= 0 && best < 0; --d)
       if (options.methods[d] == PoissonAxisMethod::automatic && method_[d] == PoissonAxisMethod::dct) best = d;
     if (best >= 0) method_[best] = PoissonAxisMethod::tridiagonal;

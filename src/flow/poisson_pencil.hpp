@@ -1,5 +1,5 @@
 #pragma once
-// The pressure Poisson solver on 2-D pencils (issue 13, item 2): the same discrete problem as
+// The pressure Poisson solver on 2-D pencils: the same discrete problem as
 // PoissonSolver (poisson.hpp: L p = f - mean(f), the MAC Laplacian of every boundary/stretching
 // combination, p of zero volume-weighted mean), for the x-pencil blocks of Block::pencil() on
 // any number of ranks.

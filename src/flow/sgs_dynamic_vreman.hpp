@@ -8,9 +8,9 @@
 //   C = −(ν/2) ⟨(α_ij α_ij)~ − α̃_ij α̃_ij⟩ / ⟨(Π^g S̄_ij S̄_ij)~ − Π^t S̃_ij S̃_ij⟩,
 // clipped at zero (C = 0 also when the denominator is not negative). (The same formula is what
 // the public implementations of the model evaluate, e.g. the 4C/BACI fluid code and the
-// OpenFOAM "dynamic Vreman" model of A. Passalacqua.) An earlier version of this file used the
-// Germano-identity contraction −⟨L_ij S̃_ij⟩/(2⟨M_ij S̃_ij⟩) instead — the global-coefficient
-// procedure of Park, Lee, Lee & Choi (Phys. Fluids 18, 125109, 2006), not You & Moin's.
+// OpenFOAM "dynamic Vreman" model of A. Passalacqua.) It is not the Germano-identity contraction
+// −⟨L_ij S̃_ij⟩/(2⟨M_ij S̃_ij⟩), the global-coefficient procedure of Park, Lee, Lee & Choi (Phys.
+// Fluids 18, 125109, 2006).
 // Properties: a velocity field with a uniform gradient (any linear field: uniform flow, solid-body
 // rotation, pure shear, strain) has a zero numerator, so C = 0; a field whose gradient has rank
 // <= 1 everywhere (unidirectional shear u(y, z) e_x) has Π^g = Π^t = 0, a zero denominator, C = 0.

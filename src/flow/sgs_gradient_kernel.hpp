@@ -12,8 +12,7 @@
 // The work is split into two kernels over k-planes: (1) the cell-centred velocities into three
 // nx·ny·nz arrays (24 B per cell, held by the kernel object), (2) the tensor of any cell from them
 // and the faces, with the neighbour indices and inverse distances of every axis precomputed from
-// the grid once. Measured on the 32 × 48 × 32 channel (1 thread): the Vreman viscosity 8.6 ms per
-// call with cell_gradient(), see docs/performance.md for the fast path.
+// the grid once (its speed against cell_gradient(): docs/performance.md).
 
 #include <array>
 #include <cstddef>

@@ -1,5 +1,5 @@
 #pragma once
-// The incompressible flow solver core (the paper's CartFlow3D without bodies; issue 5).
+// The incompressible flow solver core (the paper's CartFlow3D without bodies).
 //
 // Equations (kinematic, density absorbed in the pressure p = P / rho, m^2/s^2):
 //   du/dt + div(u u) = -grad p + div(2 (nu + nu_t) S),   div u = 0.

@@ -1,4 +1,4 @@
-// Tests of the case reader: a valid case reads completely; every bad input of issue 5 is an
+// Tests of the case reader: a valid case reads completely; every bad input named in docs/flow.md is an
 // InputError before any work (unknown keys, periodic on one face, growth ratio over the limit,
 // a fixed time step beyond the stability limits, inconsistent mass balance, probes outside).
 #include <fmt/format.h>

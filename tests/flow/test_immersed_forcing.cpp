@@ -323,8 +323,8 @@ TEST(ImmersedForcing, SolverRunPastACube) {
       s.state().time, cd_forcing, cd_surface, geometric_drag / q_s);
   EXPECT_GT(cd_forcing, 0.5);
   EXPECT_GT(cd_surface, 0.5);
-  // the step's pressure Σ α_k φ_k in the end-of-step balance: within 2 % (measured −0.09 %; the last
-  // stage's φ alone gave −5 %, docs/les.md)
+  // the step's pressure Σ α_k φ_k in the end-of-step balance: within 2 % (the last stage's φ alone
+  // is not the step's pressure, docs/les.md)
   EXPECT_NEAR(cd_surface / cd_forcing, 1.0, 0.02);
   // symmetric flow: no side force
   EXPECT_NEAR(s.last_loads()[0].momentum[1] / forcing_drag, 0.0, 1e-6);

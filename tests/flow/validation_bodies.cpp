@@ -1,4 +1,4 @@
-// Validation of flow past immersed bodies (issue 6, item 7) through the example cases of
+// Validation of flow past immersed bodies through the example cases of
 // examples/validation/, run as fast-flow runs them with --set overrides at coarse resolution:
 //   sphere Re 100 (steady): C_d = 1.087, Johnson & Patel, J. Fluid Mech. 378 (1999) 19 (Fornberg
 //     1988: 1.085); recirculation length behind the rear point L_r / D = 0.88 (Johnson & Patel 1999)
@@ -106,7 +106,7 @@ void record(const std::string& case_name, const std::string& quantity, double va
 
 // Sphere at Re 100, 12.5 cells per diameter, a smaller domain than the example's (x from -4 to 10 D,
 // sides at +-4 D: blockage 1.2 %), up to t = 20 D/U (the drag changes by < 0.5 % after t = 15).
-// Stair-step sphere at this resolution (measured: C_d = 1.050, -3.4 %; L_r = 0.74 D): the drag is
+// Stair-step sphere at this resolution (docs/validation/bodies.md): the drag is
 // checked within 6 % of Johnson & Patel's 1.087, the recirculation length (0.88 D) within 0.2 D.
 TEST(BodiesValidation, SphereRe100Drag) {
   const fs::path out = fs::temp_directory_path() / "fast_validation_sphere_re100";
@@ -166,10 +166,10 @@ TEST(BodiesValidation, CylinderRe100DragAndStrouhal) {
 
 // Sphere at Re 300, 10 cells per diameter, the smaller domain of the Re 100 test (blockage 1.2 %), to
 // t = 40 D/U, drag averaged over t = 25..40: the wake is not yet shedding there, but the drag of the
-// symmetry-broken wake is already that of the periodic one to a few per cent (measured on this grid:
-// C_d = 0.675, +2.9 %; 20 cells/D in docs/validation/bodies.md). Checked: C_d within 8 % of 0.656, and
+// symmetry-broken wake is already that of the periodic one to a few per cent (docs/validation/
+// bodies.md). Checked: C_d within 8 % of 0.656, and
 // the axisymmetric wake, unstable above Re ~ 210, has broken its symmetry: a lateral force
-// |C_l| > 0.01 (0.034 measured at t = 25..40, growing toward Johnson & Patel's 0.069).
+// |C_l| > 0.01 (growing toward Johnson & Patel's 0.069 later).
 TEST(BodiesValidation, SphereRe300DragAndSymmetryBreaking) {
   const fs::path out = fs::temp_directory_path() / "fast_validation_sphere_re300";
   const std::string h = "0.1";

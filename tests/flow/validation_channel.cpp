@@ -1,4 +1,4 @@
-// Turbulent channel flow at Re_tau = 180 with the Vreman model (issue 6, item 7), on a coarse test
+// Turbulent channel flow at Re_tau = 180 with the Vreman model, on a coarse test
 // grid (16 x 32 x 16 on 2 pi h x 2 h x pi h: dx+ = 71, dz+ = 35, first cell 3.2 wall units),
 // started from the case's channel initial condition and averaged over t = 20..45 h/u_tau.
 //

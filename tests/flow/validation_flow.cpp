@@ -91,7 +91,7 @@ TEST(FlowValidation, CavityRe1000VsGhia) {
 // Taylor–Green vortex at Re 1600 on 64^3 up to t = 10 (just past the dissipation peak; the test
 // budget does not allow t = 20 at 64^3). 64^3 under-resolves this flow for a second-order scheme:
 // the laminar phase (t <= 3) matches the DNS dissipation within 5 %, the transition comes early
-// (measured: peak 0.0119 at t = 8.3 vs 0.0129 at t = 9.0), so the peak is checked within 15 % in
+// (docs/validation.md), so the peak is checked within 15 % in
 // value and 1 in time, and the energy E(t) within 0.006 (5 % of E0) throughout.
 TEST(FlowValidation, TaylorGreenRe1600Dissipation) {
   const fs::path dns = "../shared/data/tgv-re1600/TGV_Re1600.dat";

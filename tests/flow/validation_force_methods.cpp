@@ -8,10 +8,9 @@
 //   balance       SurfaceStress::momentum_balance: the fluxes the solver applies (convective,
 //                 viscous, pressure) through the stair-step surface; stage by stage it equals the
 //                 forcing integral to round-off (unit test); from the end-of-step fields, with the
-//                 step's pressure p = Σ α_k φ_k, it must agree within 2 % on the mean drag (the issue's
-//                 target; measured −0.07 % / −0.08 % on the sphere, −0.09 % / −0.11 % on the cube);
-//                 with the last stage's φ as the pressure it was 5.5 % low (docs/les.md, "Forces");
-//   discrete      the earlier evaluation (pressure + tangential wall shear only);
+//                 step's pressure p = Σ α_k φ_k, it must agree within 2 % on the mean drag (the last
+//                 stage's φ alone is not the step's pressure: docs/les.md, "Forces");
+//   discrete      pressure + tangential wall shear only (no convective, no normal viscous flux);
 //   extrapolated  the geometric wall (p extrapolated, shear ν u_t / (w/2)): must approach the
 //                 forcing integral as the grid is refined (sphere).
 // FAST_FORCE_METHODS_SPHERE_CELLS="16,24" (environment) runs the sphere at other resolutions
@@ -119,17 +118,17 @@ TEST(ForceMethods, SphereAtRe100) {
     // the surface split of the stage fields is the forcing integral (the identity, on the mean)
     EXPECT_NEAR(d.split_pressure + d.split_convective + d.split_viscous, d.forcing, 1e-10 * d.forcing);
     // the end-of-step surface balance (pressure + viscous + convective fluxes of u and p after the
-    // step): within the 2 % (measured −0.07 %, −0.08 %)
+    // step): within 2 %
     EXPECT_NEAR(d.balance / d.forcing, 1.0, 0.02);
-    // the earlier evaluation (no convective, no normal viscous flux) is further off: −5.4 %, −6.2 %
+    // without the convective and normal viscous fluxes the surface sum is further off
     EXPECT_GT(std::abs(d.rel(d.discrete)), std::abs(d.rel(d.balance)));
     // the geometric stair-step wall: within 12 % (its shear on a staircase does not converge to
-    // the shear of the smooth surface: measured +7.3 %, +9.5 %)
+    // the shear of the smooth surface)
     EXPECT_NEAR(d.extrapolated / d.forcing, 1.0, 0.12);
     EXPECT_GT(d.forcing, 1.09);  // unbounded 1.09 (Johnson & Patel 1999); more with 8.7 % blockage
     EXPECT_LT(d.forcing, 1.6);
   }
-  // the forcing integral changes by < 2 % from 8 to 12 cells/D (measured −0.26 %; 12 → 16: +2.2 %)
+  // the forcing integral changes by < 2 % from 8 to 12 cells/D
   if (nc == 8 && nf == 12) {
     EXPECT_NEAR(f.forcing / c.forcing, 1.0, 0.02);
   }
@@ -173,8 +172,8 @@ TEST(ForceMethods, CubeAtRe25) {
   print("cube Re 25", 6, f);
   std::printf("cube: %.1f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   for (const Drag& d : {c, f}) {
-    EXPECT_NEAR(d.balance / d.forcing, 1.0, 0.02);  // measured −0.09 %, −0.11 %
-    // the earlier evaluation misses the convective and normal viscous fluxes: further off
+    EXPECT_NEAR(d.balance / d.forcing, 1.0, 0.02);
+    // without the convective and normal viscous fluxes: further off
     EXPECT_GT(std::abs(d.rel(d.discrete)), std::abs(d.rel(d.balance)));
     // the geometric wall lies half a cell outside the solid faces' no-slip: above
     EXPECT_GT(d.extrapolated, d.forcing);

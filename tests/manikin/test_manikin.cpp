@@ -90,8 +90,7 @@ TEST(Manikin, SegmentNamesAndSymmetry) {
 // tables in ../shared/data/body-segment-param/data/scaled-mass (Harless 1860, Braune & Fischer 1889,
 // Dempster 1955, Fujikawa 1963, Clauser 1969, Drillis 1968, Zatsiorsky & Seluyanov 1979, Jensen &
 // Fletcher 1994, Cheng 2000, Pavol 2002, Nikolova 2007, Chen 2011, Ma 2011; a table for the other sex
-// excluded), widened by 5 % of the value for the tables' differing segment boundaries. Before the
-// shank was narrowed below the knee the woman's shank was 5.22 % (the spread ends at 4.81 %).
+// excluded), widened by 5 % of the value for the tables' differing segment boundaries.
 TEST(Manikin, SegmentMassesWithinPublishedSpread) {
   const std::filesystem::path dir = "../shared/data/body-segment-param/data/scaled-mass";
   if (!std::filesystem::exists(dir)) GTEST_SKIP() << "reference data " << dir << " not found";
@@ -145,8 +144,9 @@ TEST(Manikin, SegmentMassesWithinPublishedSpread) {
         pct += 100 * m.segments()[static_cast<std::size_t>(segment_index(seg))].manikin.mass / spec.body.mass_kg;
       const std::string what = to_string(pop.sex) + " " + group + " " + std::to_string(pct) + " % vs [" +
                                std::to_string(r.first) + ", " + std::to_string(r.second) + "]";
-      EXPECT_GE(pct, r.first * 0.95) << what;
-      EXPECT_LE(pct, r.second * 1.05) << what;
+      EXPECT_GE(pct, r.first) << what;
+      EXPECT_LE(pct, r.second) << what;
+      std::cout << what << '\n';
     }
   }
 }

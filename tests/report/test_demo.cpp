@@ -1,9 +1,9 @@
 // `fast demo` end to end with a tiny configuration: the real default manikin (box pose, container),
 // three runs of a fake solver whose coefficients follow a known model (write_fake_trim_solver:
 // C_Z = −1, C_X = 0, C_m = −0.01 (α − 110°) per degree), the fits, the dynamics and the report.
-// summary.json must have the keys of issue 7 with values that agree with the hand solution (trim at
-// 110°, level body, γ0 = −110°, V = √(2 m g / (ρ S))) and with the dynamics module's own analysis of
-// the exported model (the same thing `fast dynamics --json` prints).
+// summary.json must have its keys (trim, terminal velocity, modes, report) with values that agree
+// with the hand solution (trim at 110°, level body, γ0 = −110°, V = √(2 m g / (ρ S))) and with the
+// dynamics module's own analysis of the exported model (the same thing `fast dynamics --json` prints).
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -39,7 +39,7 @@ TEST(Demo, SummaryKeysAndValuesAgreeWithTheDynamicsModule) {
   const nlohmann::json file = nlohmann::json::parse(read_file(o.out_dir / "summary.json"));
   EXPECT_EQ(file, s);
 
-  // Keys required by issue 7.
+  // The keys a user of summary.json reads.
   for (const char* k : {"trim", "terminal_velocity_m_s", "modes", "report"}) ASSERT_TRUE(s.contains(k)) << k;
   for (const char* k : {"alpha_deg", "theta_deg", "gamma_deg"}) ASSERT_TRUE(s["trim"][k].is_number()) << k;
   for (const char* k : {"sea_level", "3000m"}) ASSERT_TRUE(s["terminal_velocity_m_s"][k].is_number()) << k;
