@@ -38,7 +38,7 @@ MEASUREMENTS = [
     "buttockcircumference", "thighcircumference", "lowerthighcircumference", "calfcircumference",
     "anklecircumference", "bicepscircumferenceflexed", "forearmcircumferenceflexed",
     "wristcircumference", "neckcircumference", "neckcircumferencebase", "shouldercircumference",
-    "lateralmalleolusheight", "buttockheight", "sittingheight",
+    "lateralmalleolusheight", "buttockheight", "sittingheight", "forearmhandlength",
 ]
 
 HOLDOUT_EVERY = 20

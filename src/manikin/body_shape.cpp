@@ -90,7 +90,11 @@ BodyGeometry body_geometry(const Anthropometry& A) {
   const double z_ankle = A("lateralmalleolusheight");
   const double z_elbow = z_acromion - A("shoulderelbowlength") + 0.02;
   const double z_wrist = std::min(A("wristheight"), z_elbow - 0.15);
-  const double hand_len = A("handlength"), hand_br = A("handbreadth");
+  // the survey's hand length starts at the wrist crease, distal of the stylion of its wrist height:
+  // the fingertip also from the forearm-hand length, taken from the olecranon of the flexed elbow,
+  // 0.02 m behind the joint centre (as for z_elbow); the lower of the two
+  const double z_tip = std::min(z_wrist - A("handlength"), z_elbow - A("forearmhandlength") + 0.02);
+  const double hand_len = z_wrist - z_tip, hand_br = A("handbreadth");
 
   // --- breadths, depths (half) and girths ---
   // A man's chest girth is close to the perimeter of the rectangle of his chest breadth and depth

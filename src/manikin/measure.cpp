@@ -94,6 +94,37 @@ std::vector<SurfaceMeasure> measure_like_survey(const ManikinSpec& spec) {
   return out;
 }
 
+std::vector<TableSegment> segment_masses_as_tables(const ManikinSpec& spec) {
+  ManikinSpec standing = spec;
+  standing.pose = "standing";
+  standing.angles_deg.clear();
+  standing.equipment.clear();
+  const ManikinModel m = ManikinModel::build(standing);
+  const Anthropometry& A = m.anthropometry();
+  const Mesh body = m.body_mesh();
+  auto mass = [&](int s) { return m.segments()[static_cast<std::size_t>(s)].manikin.mass; };
+  // mass of segment s below the plane z (its shell is closed: the density times the cut volume)
+  auto below = [&](int s, double z) {
+    return m.segment_density(s) *
+           mesh::volume_below(body, z, {std::string(kSegmentNames[static_cast<std::size_t>(s)])});
+  };
+  // a proximal and a distal segment re-cut at the joint line z: the distal one is what lies below
+  auto recut = [&](int proximal, int distal, double z) {
+    const double d = below(proximal, z) + below(distal, z);
+    return std::pair{mass(proximal) + mass(distal) - d, d};
+  };
+  const auto [arm, forearm] = recut(upper_arm_l, lower_arm_l, A("wristheight") + A("radialestylionlength"));
+  const auto [thigh, shank] = recut(upper_leg_l, lower_leg_l, A("tibialheight"));
+  return {{"headneck", mass(head) + mass(neck)},
+          {"trunk", mass(upper_torso) + mass(center_torso) + mass(lower_torso)},
+          {"arm", arm},
+          {"forearm", forearm},
+          {"hand", mass(hand_l)},
+          {"thigh", thigh},
+          {"shank", shank},
+          {"foot", mass(foot_l)}};
+}
+
 Silhouettes silhouettes(const ManikinModel& m, double pixel_m) {
   const Mesh all = m.mesh();
   return {mesh::silhouette_area(all, 0, pixel_m), mesh::silhouette_area(all, 1, pixel_m),

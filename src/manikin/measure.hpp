@@ -42,6 +42,19 @@ struct SurfaceMeasure {
 // and measure both; in the order listed above.
 std::vector<SurfaceMeasure> measure_like_survey(const ManikinSpec& spec);
 
+// The standing manikin's segment masses cut as the published tables cut a body (dissection and
+// scanning studies: Dempster 1955, Clauser et al. 1969, Zatsiorsky & Seluyanov 1979, ...), kg, in
+// their row names: headneck, trunk (the three torso segments), and one side's arm (upper arm),
+// forearm, hand, thigh, shank, foot. The model's elbow and knee turn about joint centres; the
+// tables cut at the joint lines, the survey's radiale (wrist height + radiale–stylion length) and
+// tibiale (tibiale height): the mass between a joint centre and its joint line moves to the segment
+// on the other side of the line (mesh::volume_below of the two segments' shells at the line).
+struct TableSegment {
+  std::string name;
+  double mass_kg = 0;
+};
+std::vector<TableSegment> segment_masses_as_tables(const ManikinSpec& spec);
+
 // Silhouette areas of the posed, equipped manikin: shadows along manikin x (front view; for a
 // face-to-earth pose, the area presented to the relative wind), y (side view) and z (top view).
 struct Silhouettes {

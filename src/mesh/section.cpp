@@ -1,6 +1,7 @@
 #include "mesh/section.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 
@@ -121,10 +122,34 @@ double silhouette_area(const TriangleMesh<F>& mesh, int axis, double pixel_m, co
   return static_cast<double>(count) * pixel_m * pixel_m;
 }
 
-#define FAST_SECTION_INSTANTIATE(F)                                                          \
-  template std::vector<Eigen::Vector2d> horizontal_section(const TriangleMesh<F>&, double,   \
-                                                           const std::vector<std::string>&); \
-  template double silhouette_area(const TriangleMesh<F>&, int, double, const std::vector<std::string>&);
+template <class F>
+double volume_below(const TriangleMesh<F>& mesh, double h, const std::vector<std::string>& tags) {
+  const auto want = selected(mesh, tags);
+  const Eigen::Vector3d apex(0, 0, h);
+  double six_v = 0;
+  for (std::size_t t = 0; t < mesh.size(); ++t) {
+    if (!use(mesh, want, t)) continue;
+    // clip the triangle to z <= h (Sutherland–Hodgman against one plane): at most four corners
+    std::array<Eigen::Vector3d, 4> poly;
+    std::size_t n = 0;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d a =
+          mesh.vertices[static_cast<std::size_t>(mesh.triangles[t][static_cast<std::size_t>(k)])] - apex;
+      const Eigen::Vector3d b =
+          mesh.vertices[static_cast<std::size_t>(mesh.triangles[t][static_cast<std::size_t>((k + 1) % 3)])] - apex;
+      if (a.z() <= 0) poly[n++] = a;
+      if ((a.z() < 0 && b.z() > 0) || (a.z() > 0 && b.z() < 0)) poly[n++] = a + (b - a) * (a.z() / (a.z() - b.z()));
+    }
+    for (std::size_t k = 1; k + 1 < n; ++k) six_v += poly[0].dot(poly[k].cross(poly[k + 1]));
+  }
+  return six_v / 6;
+}
+
+#define FAST_SECTION_INSTANTIATE(F)                                                                      \
+  template std::vector<Eigen::Vector2d> horizontal_section(const TriangleMesh<F>&, double,               \
+                                                           const std::vector<std::string>&);             \
+  template double silhouette_area(const TriangleMesh<F>&, int, double, const std::vector<std::string>&); \
+  template double volume_below(const TriangleMesh<F>&, double, const std::vector<std::string>&);
 FAST_SECTION_INSTANTIATE(frame::Manikin)
 FAST_SECTION_INSTANTIATE(frame::Body)
 FAST_SECTION_INSTANTIATE(frame::Cfd)

@@ -31,6 +31,12 @@ double hull_perimeter(std::vector<Eigen::Vector2d> points);
 // Extent of the points along their x (axis 0) or y (axis 1), m (0 when empty).
 double extent(const std::vector<Eigen::Vector2d>& points, int axis);
 
+// Volume of the part of a closed, outward-oriented mesh below the plane z = h, m³ (a dissection's
+// cut): Σ over the triangles clipped to z <= h of the signed tetrahedra (a·(b×c))/6 with the apex
+// at a point of the plane, where the cut face itself contributes nothing.
+template <class F>
+double volume_below(const TriangleMesh<F>& mesh, double h, const std::vector<std::string>& tags = {});
+
 // Area of the mesh's shadow on the plane normal to `axis` (0 = x, 1 = y, 2 = z).
 template <class F>
 double silhouette_area(const TriangleMesh<F>& mesh, int axis, double pixel_m = 1e-3,

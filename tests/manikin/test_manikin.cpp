@@ -11,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "manikin/manikin.hpp"
+#include "manikin/measure.hpp"
 #include "manikin/poses.hpp"
 #include "mesh/mass_properties.hpp"
 
@@ -86,69 +87,125 @@ TEST(Manikin, SegmentNamesAndSymmetry) {
   EXPECT_LT(t.cg.z() / 1.78, 0.60);
 }
 
-// Segment mass fractions of the survey's mean man and mean woman within the spread of the adult
-// tables in ../shared/data/body-segment-param/data/scaled-mass (Harless 1860, Braune & Fischer 1889,
-// Dempster 1955, Fujikawa 1963, Clauser 1969, Drillis 1968, Zatsiorsky & Seluyanov 1979, Jensen &
-// Fletcher 1994, Cheng 2000, Pavol 2002, Nikolova 2007, Chen 2011, Ma 2011; a table for the other sex
-// excluded), widened by 5 % of the value for the tables' differing segment boundaries.
+// Segment mass fractions of the survey's mean man and mean woman, cut as the tables cut a body
+// (segment_masses_as_tables: elbow and knee at the joint lines), within the spread of the published
+// models in ../shared/data/body-segment-param: the adult percentage tables of data/scaled-mass
+// (Harless 1860, Braune & Fischer 1889, Dempster 1955, Fujikawa 1963, Clauser 1969, Drillis 1968,
+// Zatsiorsky & Seluyanov 1979, Jensen & Fletcher 1994, Cheng 2000, Pavol 2002, Nikolova 2007, Chen
+// 2011, Ma 2011; a table for the other sex excluded) and the mass–stature regressions of
+// data/regr-mass-height evaluated at this body's mass and stature (Zatsiorsky 2002; Shan & Bohn 2003,
+// both of their populations), which carry the tables over to a body heavier than their subjects
+// (docs/manikin.md, "Segment masses").
+namespace {
+
+std::vector<std::string> read_lines(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::vector<std::string> out;
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();  // the files have CRLF line ends
+    if (!line.empty()) out.push_back(line);
+  }
+  return out;
+}
+
+std::vector<double> csv_numbers(const std::string& line) {
+  std::vector<double> v;
+  std::stringstream ss(line);
+  for (std::string cell; std::getline(ss, cell, ',');) v.push_back(std::stod(cell));
+  return v;
+}
+
+// % of body mass per table row name (headneck, trunk, arm, forearm, hand, thigh, shank, foot)
+// predicted by one regression model: mass_kg = b0 + b1 · M_kg + b2 · H_cm per row.
+std::map<std::string, double> regression_percent(const std::filesystem::path& rows_file,
+                                                 const std::filesystem::path& mass_file, double mass_kg,
+                                                 double stature_m) {
+  const auto rows = read_lines(rows_file), coeffs = read_lines(mass_file);
+  EXPECT_EQ(rows.size(), coeffs.size()) << mass_file;
+  std::map<std::string, double> pct;
+  for (std::size_t r = 0; r < rows.size() && r < coeffs.size(); ++r) {
+    const auto b = csv_numbers(coeffs[r]);
+    const double kg = b[0] + b[1] * mass_kg + b[2] * 100 * stature_m;
+    if (kg <= 0) continue;  // a row that predicts no mass at this body (zats2-F foot) says nothing
+    const std::string row = rows[r];
+    const std::string name = row == "head"                                         ? "headneck"
+                             : row == "thorax" || row == "abdo" || row == "pelvis" ? "trunk"
+                                                                                   : row;
+    pct[name] += 100 * kg / mass_kg;
+  }
+  return pct;
+}
+
+}  // namespace
+
 TEST(Manikin, SegmentMassesWithinPublishedSpread) {
-  const std::filesystem::path dir = "../shared/data/body-segment-param/data/scaled-mass";
-  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "reference data " << dir << " not found";
-  // table row name → our segments (one side)
-  const std::map<std::string, std::vector<std::string>> groups = {
-      {"headneck", {"head", "neck"}},
-      {"trunk", {"upper_torso", "center_torso", "lower_torso"}},
-      {"arm", {"upper_arm_l"}},
-      {"forearm", {"lower_arm_l"}},
-      {"hand", {"hand_l"}},
-      {"thigh", {"upper_leg_l"}},
-      {"shank", {"lower_leg_l"}},
-      {"leg", {"lower_leg_l"}},
-      {"foot", {"foot_l"}}};
+  const std::filesystem::path root = "../shared/data/body-segment-param/data";
+  if (!std::filesystem::exists(root)) GTEST_SKIP() << "reference data " << root << " not found";
   for (const auto& pop : ansur2_populations()) {
+    const double M = pop.mass_mean_kg, H = pop.stature_mean_mm / 1000;
     const char other = pop.sex == Sex::male ? 'F' : 'M';  // tables of one sex end in M or F (ma2011F, zats-selu1979f)
-    std::map<std::string, std::pair<double, double>> range;  // group → (min, max) % of body mass
-    for (const auto& f : std::filesystem::directory_iterator(dir)) {
+    std::map<std::string, std::pair<double, double>> range;  // row name → (min, max) % of body mass
+    auto widen = [&](const std::string& name, double v) {
+      auto& r = range.try_emplace(name, v, v).first->second;
+      r.first = std::min(r.first, v);
+      r.second = std::max(r.second, v);
+    };
+    int models = 0;
+    for (const auto& f : std::filesystem::directory_iterator(root / "scaled-mass")) {
       const std::string stem = f.path().stem().string();
       if (stem.rfind("jensen", 0) == 0 && stem.find("yr") != std::string::npos) continue;  // children
       if (std::toupper(static_cast<unsigned char>(stem.back())) == other) continue;
-      std::ifstream in(f.path());
-      std::string line;
-      std::getline(in, line);  // header: name, mass, rescaled mass (% of body mass)
-      while (std::getline(in, line)) {
-        std::stringstream ss(line);
+      ++models;
+      const auto lines = read_lines(f.path());
+      for (std::size_t l = 1; l < lines.size(); ++l) {  // header: name, mass, rescaled mass (% of body mass)
+        std::stringstream ss(lines[l]);
         std::string name, orig, rescaled;
         std::getline(ss, name, ',');
         std::getline(ss, orig, ',');
         std::getline(ss, rescaled, ',');
-        if (!groups.count(name)) continue;
         double v = 0;
         try {
           v = std::stod(rescaled);
         } catch (...) {
           continue;
         }
-        if (v <= 0 || v > 80) continue;
-        auto& r = range.try_emplace(name == "leg" ? "shank" : name, v, v).first->second;
-        r.first = std::min(r.first, v);
-        r.second = std::max(r.second, v);
+        if (v > 0 && v <= 80) widen(name == "leg" ? "shank" : name, v);
       }
     }
-    ASSERT_GE(range.size(), 7u);
+    const char sex = pop.sex == Sex::male ? 'M' : 'F';
+    for (const std::string& model :
+         {std::string("zats2-") + sex, std::string("shan-bohn-") + sex + "C", std::string("shan-bohn-") + sex + "G"}) {
+      ++models;
+      const auto pct = regression_percent(root / "regr-mass-height" / (model + "-rows.csv"),
+                                          root / "regr-mass-height" / (model + "-mass.csv"), M, H);
+      for (const auto& [name, v] : pct) widen(name, v);
+    }
+    ASSERT_GE(models, 12);
     ManikinSpec spec;
-    spec.body = {pop.stature_mean_mm / 1000, pop.mass_mean_kg, pop.sex, {}};
-    const ManikinModel m = ManikinModel::build(spec);
-    for (const auto& [group, r] : range) {
-      double pct = 0;
-      for (const auto& seg : groups.at(group))
-        pct += 100 * m.segments()[static_cast<std::size_t>(segment_index(seg))].manikin.mass / spec.body.mass_kg;
-      const std::string what = to_string(pop.sex) + " " + group + " " + std::to_string(pct) + " % vs [" +
-                               std::to_string(r.first) + ", " + std::to_string(r.second) + "]";
-      EXPECT_GE(pct, r.first) << what;
-      EXPECT_LE(pct, r.second) << what;
-      std::cout << what << '\n';
+    spec.body = {H, M, pop.sex, {}};
+    const auto segments = segment_masses_as_tables(spec);
+    ASSERT_EQ(segments.size(), 8u);
+    for (const auto& seg : segments) {
+      ASSERT_TRUE(range.count(seg.name)) << seg.name;
+      const auto [lo, hi] = range.at(seg.name);
+      const double pct = 100 * seg.mass_kg / M;
+      const std::string what = to_string(pop.sex) + " " + seg.name + " " + std::to_string(pct) + " % vs [" +
+                               std::to_string(lo) + ", " + std::to_string(hi) + "]";
+      EXPECT_GE(pct, lo) << what;
+      EXPECT_LE(pct, hi) << what;
     }
   }
+}
+
+// The re-cut at the joint lines moves mass between neighbours only: the eight rows (arm to foot
+// doubled for both sides) add up to the body mass.
+TEST(Manikin, TableSegmentsAddUpToTheBody) {
+  ManikinSpec spec;
+  spec.body = {1.78, 82, Sex::male, {}};
+  double sum = 0;
+  for (const auto& s : segment_masses_as_tables(spec))
+    sum += (s.name == "headneck" || s.name == "trunk" ? 1 : 2) * s.mass_kg;
+  EXPECT_NEAR(sum, 82, 1e-9 * 82);
 }
 
 TEST(Manikin, MeshWatertightAndVolumeTimesDensity) {

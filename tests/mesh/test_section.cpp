@@ -63,3 +63,21 @@ TEST(Section, SilhouetteOfSphereBoxAndOverlappingSpheres) {
   // seen along y the two spheres are one disc
   EXPECT_NEAR(silhouette_area(two, 1, 1e-3), pi * r * r, 2e-3 * pi * r * r);
 }
+
+TEST(Section, VolumeBelowAPlaneOfBoxAndSphere) {
+  // a box 0.4 × 0.6 × 1 cut at z = 0.37: 0.4 · 0.6 · 0.37; above the top: all; below the bottom: none
+  const M b = box<fast::frame::Manikin>({-0.1, -0.2, 0}, {0.3, 0.4, 1});
+  EXPECT_NEAR(volume_below(b, 0.37), 0.4 * 0.6 * 0.37, 1e-14);
+  EXPECT_NEAR(volume_below(b, 2.0), 0.24, 1e-14);
+  EXPECT_NEAR(volume_below(b, -1.0), 0.0, 1e-15);
+  // a sphere of radius r cut at height h above its centre: the cap above holds π (r − h)² (2r + h) / 3
+  const double r = 0.5, h = 0.2;
+  const M sp = uv_sphere<fast::frame::Manikin>({0.1, -0.3, 1.0}, r, 200, 400);
+  const double full = volume_below(sp, 5.0), cap = pi * (r - h) * (r - h) * (2 * r + h) / 3;
+  EXPECT_NEAR(full, 4 * pi * r * r * r / 3, 4 * pi * r * r * r / 3 * 2e-4);
+  EXPECT_NEAR(full - volume_below(sp, 1.0 + h), cap, cap * 1e-3);
+  // tags select the triangles
+  M two = b;
+  two.append(box<fast::frame::Manikin>({1, 0, 0}, {1.5, 0.5, 1}, "other"));
+  EXPECT_NEAR(volume_below(two, 0.5, {"other"}), 0.5 * 0.5 * 0.5, 1e-14);
+}
