@@ -48,13 +48,19 @@ std::pair<double, double> z_range(const Mesh& m, const Tags& tags) {
   return {lo, hi};
 }
 
-}  // namespace
-
-std::vector<SurfaceMeasure> measure_like_survey(const ManikinSpec& spec) {
+// The body of `spec` standing, without equipment.
+ManikinSpec standing_body(const ManikinSpec& spec) {
   ManikinSpec standing = spec;
   standing.pose = "standing";
   standing.angles_deg.clear();
   standing.equipment.clear();
+  return standing;
+}
+
+}  // namespace
+
+std::vector<SurfaceMeasure> measure_like_survey(const ManikinSpec& spec) {
+  const ManikinSpec standing = standing_body(spec);
   const ManikinModel m = ManikinModel::build(standing);
   const Anthropometry& A = m.anthropometry();
   const Mesh body = m.body_mesh();
@@ -95,10 +101,7 @@ std::vector<SurfaceMeasure> measure_like_survey(const ManikinSpec& spec) {
 }
 
 std::vector<TableSegment> segment_masses_as_tables(const ManikinSpec& spec) {
-  ManikinSpec standing = spec;
-  standing.pose = "standing";
-  standing.angles_deg.clear();
-  standing.equipment.clear();
+  const ManikinSpec standing = standing_body(spec);
   const ManikinModel m = ManikinModel::build(standing);
   const Anthropometry& A = m.anthropometry();
   const Mesh body = m.body_mesh();
