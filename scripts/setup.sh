@@ -18,6 +18,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
 )
+# for the tests only (FAST_TARGETS=all, as scripts/test.sh asks): a single-node Slurm cluster
+if [ "${FAST_TARGETS:-}" = all ]; then packages+=(slurm-wlm munge); fi
 
 missing=()
 for p in "${packages[@]}"; do

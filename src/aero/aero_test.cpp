@@ -363,6 +363,24 @@ TestRunReport run_test(const std::filesystem::path& database, const std::string&
       log::info("run {} failed before ({}); use --rerun-failed to run it again", r.label, r.reason);
       continue;
     }
+    // a batch job of an earlier runner: picked up where it is (queued, running or ended), never
+    // started a second time, and only by the back end that owns it
+    if (r.status == RunStatus::running && !r.job.empty()) {
+      if (r.job.rfind(ex->name() + ":", 0) != 0)
+        throw RuntimeError(
+            fmt::format("run {} is {} of an earlier runner; run the test with that back end, or "
+                        "`fast aero test cancel {}` first",
+                        r.label, r.job, t.name));
+      jobs.push_back(Job{.id = r.id,
+                         .label = r.label,
+                         .run_dir = dir,
+                         .case_file = "case.toml",
+                         .output_dir = "output",
+                         .threads = o.threads,
+                         .handle = r.job});
+      continue;
+    }
+    if (o.adopt_only) continue;
     if (r.status == RunStatus::running)
       log::warn("run {} was left 'running' by a runner that stopped; it starts again", r.label);
     if (!folder_present) {
@@ -402,13 +420,15 @@ TestRunReport run_test(const std::filesystem::path& database, const std::string&
     return report;
   }
   install_stop_handlers();
-  log::info("test {}: {} run(s) to do with {} at a time, {} thread(s) each ({})", t.name, jobs.size(), ex->slots(),
-            o.threads, ex->name());
+  log::info("test {}: {} run(s) to do with {} at a time, {} thread(s) each ({})", t.name, jobs.size(),
+            ex->slots() >= static_cast<int>(jobs.size()) ? "all" : std::to_string(ex->slots()), o.threads, ex->name());
 
   std::map<std::int64_t, double> end_times;
   int unreadable = 0;  // runs whose solver succeeded but whose results could not be imported
   RunnerCallbacks cb;
   cb.on_start = [&](const Job& j) { db.mark_running(j.id, solver_name); };
+  cb.on_submitted = [&](const Job& j, const std::string& handle) { db.set_job(j.id, handle); };
+  cb.on_adopted = [&](const Job& j) { log::info("run {}: {} of an earlier runner, picked up", j.label, j.handle); };
   cb.fraction_done = [&](const Job& j) -> std::optional<double> {
     auto it = end_times.find(j.id);
     if (it == end_times.end()) {
@@ -446,6 +466,7 @@ TestRunReport run_test(const std::filesystem::path& database, const std::string&
   report.summary.failed += s.failed + unreadable;
   report.summary.interrupted += s.interrupted;
   report.summary.not_started += s.not_started;
+  report.summary.detached += s.detached;
   report.summary.wall_s = s.wall_s;
   return report;
 }

@@ -71,6 +71,7 @@ struct RunOptions {
   bool rerun_failed = false;     // failed runs are skipped unless asked
   SolverCommand solver;          // the flow solver
   Executor* executor = nullptr;  // another back end (then jobs and solver are unused)
+  bool adopt_only = false;       // start nothing: only pick up the batch jobs of earlier runners
   RunnerOptions runner;
 };
 

@@ -76,6 +76,10 @@ CREATE TABLE aero_fits(
   samples INTEGER NOT NULL,
   created_at TEXT NOT NULL,
   PRIMARY KEY(test_id, coefficient));
+)sql",
+                                          // version 2: the batch job of a run's latest attempt
+                                          R"sql(
+ALTER TABLE aero_runs ADD COLUMN job TEXT NOT NULL DEFAULT '';
 )sql"};
   return m;
 }
@@ -125,7 +129,7 @@ TestRecord read_test(const db::Statement& st) {
 
 constexpr const char* run_columns =
     "id, test_id, label, alpha_deg, beta_deg, inflow_m_s, case_dir, status, reason, attempts, solver_version, "
-    "started_at, finished_at, wall_s";
+    "started_at, finished_at, wall_s, job";
 
 RunRecord read_run(const db::Statement& st) {
   RunRecord r;
@@ -144,6 +148,7 @@ RunRecord read_run(const db::Statement& st) {
   r.started_at = st.column_text(11);
   r.finished_at = st.column_text(12);
   r.wall_s = st.column_double(13);
+  r.job = st.column_text(14);
   return r;
 }
 
@@ -307,7 +312,7 @@ void RunDatabase::mark_running(std::int64_t id, const std::string& solver_versio
   db_.transaction([&] {
     auto st = db_.prepare(
         "UPDATE aero_runs SET status = 'running', attempts = attempts + 1, solver_version = ?2, "
-        "started_at = ?3, finished_at = '', reason = '' WHERE id = ?1");
+        "started_at = ?3, finished_at = '', reason = '', job = '' WHERE id = ?1");
     st.bind(1, id).bind(2, solver_version).bind(3, utc_now());
     st.run();
   });
@@ -336,6 +341,14 @@ void RunDatabase::mark_pending(std::int64_t id, const std::string& reason) {
   db_.transaction([&] {
     auto st = db_.prepare("UPDATE aero_runs SET status = 'pending', reason = ?2 WHERE id = ?1");
     st.bind(1, id).bind(2, reason);
+    st.run();
+  });
+}
+
+void RunDatabase::set_job(std::int64_t id, const std::string& job) {
+  db_.transaction([&] {
+    auto st = db_.prepare("UPDATE aero_runs SET job = ?2 WHERE id = ?1");
+    st.bind(1, id).bind(2, job);
     st.run();
   });
 }

@@ -68,6 +68,7 @@ struct RunRecord {
   std::string solver_version;
   std::string started_at, finished_at;
   double wall_s = 0;
+  std::string job;  // the back end's handle of the latest attempt ("slurm:123"), empty for local runs
 };
 
 // Mean coefficients of one run with their standard errors, in the order of coefficient_names().
@@ -121,6 +122,8 @@ class RunDatabase {
   void mark_failed(std::int64_t run_id, const std::string& reason, double wall_s);
   // Back to pending (interrupted or to be rerun), with the reason kept for `test show`.
   void mark_pending(std::int64_t run_id, const std::string& reason);
+  // The batch job running the run's latest attempt (Executor::handle()).
+  void set_job(std::int64_t run_id, const std::string& job);
 
   // Store a run's result. Returns false, changing nothing, when the stored result has the same
   // digest (an identical import); otherwise inserts or replaces it and returns true.

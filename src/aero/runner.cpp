@@ -36,8 +36,9 @@ bool is_executable(const std::filesystem::path& p) {
   return std::filesystem::is_regular_file(p) && ::access(p.c_str(), X_OK) == 0;
 }
 
-// The last line of the solver log that says "error", else its last non-empty line.
-std::string log_reason(const std::filesystem::path& log) {
+}  // namespace
+
+std::string solver_log_reason(const std::filesystem::path& log) {
   std::ifstream in(log);
   std::string line, last, last_error;
   while (std::getline(in, line)) {
@@ -50,8 +51,6 @@ std::string log_reason(const std::filesystem::path& log) {
   if (r.size() > 300) r = r.substr(0, 300) + "...";
   return r;
 }
-
-}  // namespace
 
 std::optional<std::filesystem::path> find_program(const std::filesystem::path& program) {
   if (program.string().find('/') != std::string::npos) {
@@ -156,7 +155,7 @@ std::optional<JobResult> LocalExecutor::wait_one(double timeout_s) {
       r.succeeded = r.exit_code == 0;
       r.interrupted = !r.succeeded && c.interrupted;
       if (!r.succeeded) {
-        const std::string why = log_reason(std::filesystem::absolute(c.job.run_dir) / "solver.log");
+        const std::string why = solver_log_reason(std::filesystem::absolute(c.job.run_dir) / "solver.log");
         if (r.exit_code == 127)
           r.reason = "the solver could not be executed";
         else if (r.signal)
@@ -224,6 +223,27 @@ RunnerSummary run_jobs(Executor& ex, const std::vector<Job>& jobs, const RunnerC
   double total_run_s = 0;
   int timed_runs = 0;
   const int total = static_cast<int>(jobs.size());
+  auto finish = [&](const JobResult& r) {
+    auto it = active.find(r.id);
+    const Job job = it != active.end() ? it->second.first : Job{.id = r.id};
+    if (it != active.end()) active.erase(it);
+    if (r.succeeded) {
+      ++sum.succeeded;
+      total_run_s += r.wall_s;
+      ++timed_runs;
+    } else if (r.interrupted) {
+      ++sum.interrupted;
+    } else {
+      ++sum.failed;
+    }
+    if (cb.on_finish) cb.on_finish(job, r);
+    if (r.succeeded)
+      log::info("run {} done in {}", job.label, Progress::format_duration(r.wall_s));
+    else if (r.interrupted)
+      log::info("run {} interrupted: resumable", job.label);
+    else
+      log::warn("run {} failed: {}", job.label, r.reason);
+  };
   while ((next < jobs.size() && !stopping) || ex.running() > 0) {
     if (!stopping && stop_requested()) {
       stopping = true;
@@ -248,6 +268,11 @@ RunnerSummary run_jobs(Executor& ex, const std::vector<Job>& jobs, const RunnerC
                      left, ex.slots());
         }
       }
+      if (!j.handle.empty() && ex.adopt(j, j.handle)) {
+        if (cb.on_adopted) cb.on_adopted(j);
+        active[j.id] = {j, clock::now()};
+        continue;
+      }
       if (cb.on_start) cb.on_start(j);
       try {
         ex.start(j);
@@ -257,29 +282,17 @@ RunnerSummary run_jobs(Executor& ex, const std::vector<Job>& jobs, const RunnerC
         if (cb.on_finish) cb.on_finish(j, r);
         continue;
       }
+      if (const std::string h = ex.handle(j.id); !h.empty() && cb.on_submitted) cb.on_submitted(j, h);
       active[j.id] = {j, clock::now()};
     }
-    if (auto r = ex.wait_one(o.poll_s)) {
-      auto it = active.find(r->id);
-      const Job job = it != active.end() ? it->second.first : Job{.id = r->id};
-      if (it != active.end()) active.erase(it);
-      if (r->succeeded) {
-        ++sum.succeeded;
-        total_run_s += r->wall_s;
-        ++timed_runs;
-      } else if (r->interrupted) {
-        ++sum.interrupted;
-      } else {
-        ++sum.failed;
-      }
-      if (cb.on_finish) cb.on_finish(job, *r);
-      if (r->succeeded)
-        log::info("run {} done in {}", job.label, Progress::format_duration(r->wall_s));
-      else if (r->interrupted)
-        log::info("run {} interrupted: resumable", job.label);
-      else
-        log::warn("run {} failed: {}", job.label, r->reason);
+    if (o.look_once && next == jobs.size() && !stopping) {
+      stopping = true;  // the jobs that have already ended are reported, the others left running
+      while (auto r = ex.wait_one(0)) finish(*r);
+      ex.interrupt_all();
+      if (ex.running() == 0) break;
+      continue;
     }
+    if (auto r = ex.wait_one(o.poll_s)) finish(*r);
     if (seconds_since(last_report) >= o.report_interval_s && !active.empty()) {
       last_report = clock::now();
       std::vector<RunningJobState> states;
@@ -291,6 +304,7 @@ RunnerSummary run_jobs(Executor& ex, const std::vector<Job>& jobs, const RunnerC
     }
   }
   sum.not_started = static_cast<int>(jobs.size() - next);
+  sum.detached = static_cast<int>(active.size());
   sum.wall_s = seconds_since(t0);
   return sum;
 }

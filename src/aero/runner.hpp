@@ -12,11 +12,10 @@
 // its own process group (so that one Ctrl-C reaches the runner, which forwards exactly one SIGTERM),
 // and with PR_SET_PDEATHSIG so that a child stops if the runner dies.
 //
-// Other back ends: a batch scheduler (Slurm, PBS) implements start() by writing a job script that
-// runs the same command in the run folder and submitting it (sbatch), wait_one() by polling the
-// scheduler (squeue/sacct) or a marker file the script writes at the end, interrupt_all() by scancel;
-// an MPI back end starts `mpirun -n P fast-flow ...` the same way. Nothing else changes: jobs are
-// self-contained case folders and results are read from them afterwards.
+// A batch back end (SlurmExecutor, slurm.hpp) writes a job script into the run folder and submits
+// it; its jobs outlive the runner: handle() names a started job for the database, adopt() lets a
+// later runner take it over, and interrupt_all() detaches instead of stopping the jobs. Nothing else
+// changes: jobs are self-contained case folders and results are read from them afterwards.
 
 #include <chrono>
 #include <cstdint>
@@ -38,6 +37,7 @@ struct Job {
   std::filesystem::path output_dir;  // relative to run_dir
   int threads = 1;
   std::vector<std::string> extra_args;  // for this job only (e.g. "--restart")
+  std::string handle;                   // a job an earlier runner started (Executor::handle()): adopted, not started
 };
 
 struct JobResult {
@@ -61,9 +61,19 @@ class Executor {
   virtual void start(const Job& job) = 0;
   // A job that has finished, waiting up to timeout_s; nullopt when none finished in that time.
   virtual std::optional<JobResult> wait_one(double timeout_s) = 0;
-  // Ask every running job to stop (graceful: the solver checkpoints).
+  // Ask every running job to stop (graceful: the solver checkpoints); a batch back end detaches
+  // instead (its jobs go on; running() becomes 0).
   virtual void interrupt_all() = 0;
+  // The back end's name for a started job that outlives this process ("slurm:123"), to be stored
+  // with the run; empty for jobs that end with the runner (local processes).
+  virtual std::string handle(std::int64_t /*job_id*/) const { return {}; }
+  // Take over a job that an earlier runner started, by its handle: wait_one() then reports it (at
+  // once when it has already ended). False when the handle is not this back end's.
+  virtual bool adopt(const Job& /*job*/, const std::string& /*handle*/) { return false; }
 };
+
+// The last line of a solver log that says "error", else its last non-empty line (≤ 300 characters).
+std::string solver_log_reason(const std::filesystem::path& log);
 
 struct SolverCommand {
   std::filesystem::path program = "fast-flow";  // a path, or a name looked up in PATH
@@ -102,19 +112,23 @@ class LocalExecutor final : public Executor {
 };
 
 struct RunnerCallbacks {
-  std::function<void(const Job&)> on_start;                        // before the job starts
-  std::function<void(const Job&, const JobResult&)> on_finish;     // after it ended
-  std::function<std::optional<double>(const Job&)> fraction_done;  // 0..1 of a running job, if known
+  std::function<void(const Job&)> on_start;                          // before the job starts
+  std::function<void(const Job&, const JobResult&)> on_finish;       // after it ended
+  std::function<std::optional<double>(const Job&)> fraction_done;    // 0..1 of a running job, if known
+  std::function<void(const Job&, const std::string&)> on_submitted;  // started, with its handle
+  std::function<void(const Job&)> on_adopted;                        // taken over from a handle
 };
 
 struct RunnerSummary {
   int succeeded = 0, failed = 0, interrupted = 0, not_started = 0;
+  int detached = 0;  // started or adopted, still running on a batch back end when the runner left
   double wall_s = 0;
 };
 
 struct RunnerOptions {
   double report_interval_s = 5;  // progress line interval
   double poll_s = 0.2;           // wait granularity
+  bool look_once = false;        // start or adopt the jobs, report those already ended, then detach
 };
 
 // Run every job through `executor`. Stops early on fast::stop_requested().

@@ -82,9 +82,15 @@ TEST(RunDatabase, CreateListStatusDelete) {
   EXPECT_EQ(r.reason, "");
   EXPECT_EQ(r.attempts, 2);
   EXPECT_EQ(r.solver_version, "fake 2");
-  // Reopening sees the same data (schema migrated once).
+  // the batch job of the latest attempt: stored, and cleared by the next start
+  db.set_job(runs[0].id, "slurm:77");
+  EXPECT_EQ(db.run(runs[0].id).job, "slurm:77");
+  db.mark_running(runs[0].id, "fake 3");
+  EXPECT_EQ(db.run(runs[0].id).job, "");
+  db.mark_done(runs[0].id, 2.0, "fake 2");
+  // Reopening sees the same data (schema migrated once: version 2 added the job column).
   auto db2 = RunDatabase::open(dir / "fast.db");
-  EXPECT_EQ(db2.raw().schema_version("aero"), 1);
+  EXPECT_EQ(db2.raw().schema_version("aero"), 2);
   EXPECT_EQ(db2.tests().size(), 1u);
   try {
     db2.test("nope");

@@ -8,12 +8,14 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 
 #include "aero/aero_test.hpp"
 #include "aero/coefficients.hpp"
 #include "aero/fit_plots.hpp"
+#include "aero/slurm.hpp"
 #include "command.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
@@ -36,6 +38,73 @@ std::filesystem::path default_solver() {
 
 std::string fmt_value(double v, int prec = 4) {
   return std::isfinite(v) ? fmt::format("{:.{}g}", v, prec) : "-";
+}
+
+// --backend and the Slurm options of `fast aero test run`.
+void add_slurm_options(CLI::App* c, const std::shared_ptr<std::string>& backend,
+                       const std::shared_ptr<SlurmOptions>& o) {
+  c->add_option("--backend", *backend, "Where the runs go: local (child processes) or slurm (sbatch)")
+      ->check(CLI::IsMember({"local", "slurm"}))
+      ->capture_default_str();
+  c->add_option("--partition", o->partition, "Slurm partition");
+  c->add_option("--account", o->account, "Slurm account");
+  c->add_option("--time", o->time_limit, "Slurm time limit per job, [D-]HH:MM:SS (requeued from its checkpoint)");
+  c->add_option("--ranks", o->ranks, "MPI ranks per run (srun)")->capture_default_str();
+  c->add_option("--max-jobs", o->max_jobs, "Slurm jobs queued or running at once")->capture_default_str();
+  c->add_option("--sbatch-arg", o->sbatch_args, "A further sbatch option (repeatable), e.g. --qos=long");
+}
+
+std::unique_ptr<Executor> make_executor(const std::string& backend, const RunOptions& run, SlurmOptions slurm) {
+  if (backend != "slurm") {
+    if (slurm.detach) throw fast::InputError("--detach needs --backend slurm");
+    return std::make_unique<LocalExecutor>(run.solver, run.jobs);
+  }
+  slurm.threads = run.threads;
+  return std::make_unique<SlurmExecutor>(run.solver, slurm);
+}
+
+// The end of `run` and `wait`: one summary line; failures and leftovers as a non-zero exit.
+void finish_run(const std::string& name, const TestRunReport& r, bool detach) {
+  std::printf(
+      "test %s: %d run(s) done, %d failed, %d interrupted, %d not started; %d already complete, %d failed before\n",
+      name.c_str(), r.summary.succeeded, r.summary.failed, r.summary.interrupted, r.summary.not_started, r.skipped_done,
+      r.skipped_failed);
+  if (r.summary.detached > 0)
+    std::printf("test %s: %d batch job(s) %s; `fast aero test status %s` or `wait %s`\n", name.c_str(),
+                r.summary.detached, detach ? "submitted" : "go on in the cluster", name.c_str(), name.c_str());
+  const int remaining = r.summary.interrupted + r.summary.not_started;
+  if (r.summary.failed > 0)
+    throw fast::RuntimeError(
+        fmt::format("{} run(s) of test {} failed (fast aero test show {})", r.summary.failed, name, name));
+  if (detach) return;
+  // stopped (Ctrl-C) with runs left: not a success; 130 after SIGINT
+  if (remaining > 0 || r.summary.detached > 0)
+    throw fast::cli::Exit{fast::stop_requested() ? fast::interrupted_exit_code() : 1,
+                          fmt::format("interrupted: {} run(s) of test {} remain ({} interrupted, {} not started, {} "
+                                      "still in the cluster); run `fast aero test run {}` again to continue",
+                                      remaining + r.summary.detached, name, r.summary.interrupted,
+                                      r.summary.not_started, r.summary.detached, name)};
+}
+
+// One line per run: status, batch job and its Slurm state, attempts, reason.
+void print_status(const std::filesystem::path& db, const std::string& name) {
+  const AeroTest t = load_test(db, name);
+  int done = 0, failed = 0, running = 0, pending = 0;
+  std::printf("%-24s %-8s %-14s %-28s %s\n", "run", "status", "job", "slurm state", "attempts, reason");
+  for (const auto& r : t.runs) {
+    done += r.status == RunStatus::done;
+    failed += r.status == RunStatus::failed;
+    running += r.status == RunStatus::running;
+    pending += r.status == RunStatus::pending;
+    std::string state;
+    if (r.status == RunStatus::running)
+      if (const auto id = parse_slurm_handle(r.job)) state = slurm_job_state(*id);
+    std::printf("%-24s %-8s %-14s %-28s %d%s%s\n", r.label.c_str(), to_string(r.status),
+                r.job.empty() ? "-" : r.job.c_str(), state.empty() ? "-" : state.c_str(), r.attempts,
+                r.reason.empty() ? "" : ", ", r.reason.c_str());
+  }
+  std::printf("test %s: %zu runs: %d done, %d running, %d pending, %d failed\n", name.c_str(), t.runs.size(), done,
+              running, pending, failed);
 }
 
 void print_show(const nlohmann::json& j) {
@@ -133,35 +202,87 @@ void setup(CLI::App& root) {
                   t.record.name.c_str());
     });
   }
-  // run
+  // run, wait, status, cancel
   {
     auto name = std::make_shared<std::string>();
     auto o = std::make_shared<RunOptions>();
     auto solver = std::make_shared<std::string>();
+    auto backend = std::make_shared<std::string>("local");
+    auto slurm = std::make_shared<SlurmOptions>();
     auto* c = test->add_subcommand("run", "Run the pending runs of a test (resumable; Ctrl-C stops cleanly)");
     c->add_option("NAME", *name, "Test name")->required();
-    c->add_option("--jobs", o->jobs, "Concurrent runs")->capture_default_str();
-    c->add_option("--threads", o->threads, "Solver threads per run")->capture_default_str();
+    c->add_option("--jobs", o->jobs, "Concurrent runs (local back end)")->capture_default_str();
+    c->add_option("--threads", o->threads, "Solver threads per run (per rank with Slurm)")->capture_default_str();
     c->add_flag("--rerun-failed", o->rerun_failed, "Run failed runs again");
     c->add_option("--solver", *solver, "Flow solver executable (default: fast-flow beside fast, else from PATH)");
+    add_slurm_options(c, backend, slurm);
+    c->add_flag("--detach", slurm->detach, "Slurm: submit every run and return; `status`/`wait` pick them up");
     c->callback([=] {
       RunOptions opt = *o;
       opt.solver.program = solver->empty() ? default_solver() : std::filesystem::path(*solver);
-      const TestRunReport r = run_test(fast::cli::global_options().db, *name, opt);
-      std::printf(
-          "test %s: %d run(s) done, %d failed, %d interrupted, %d not started; %d already complete, %d failed before\n",
-          name->c_str(), r.summary.succeeded, r.summary.failed, r.summary.interrupted, r.summary.not_started,
-          r.skipped_done, r.skipped_failed);
-      const int remaining = r.summary.interrupted + r.summary.not_started;
-      if (r.summary.failed > 0)
-        throw fast::RuntimeError(
-            fmt::format("{} run(s) of test {} failed (fast aero test show {})", r.summary.failed, *name, *name));
-      // stopped (Ctrl-C) with runs left: not a success; 130 after SIGINT
-      if (remaining > 0)
-        throw fast::cli::Exit{fast::stop_requested() ? fast::interrupted_exit_code() : 1,
-                              fmt::format("interrupted: {} run(s) of test {} remain ({} interrupted, {} not started); "
-                                          "run `fast aero test run {}` again to continue",
-                                          remaining, *name, r.summary.interrupted, r.summary.not_started, *name)};
+      std::unique_ptr<Executor> ex = make_executor(*backend, opt, *slurm);
+      opt.executor = ex.get();
+      finish_run(*name, run_test(fast::cli::global_options().db, *name, opt), slurm->detach);
+    });
+  }
+  {
+    auto name = std::make_shared<std::string>();
+    auto* c = test->add_subcommand(
+        "wait", "Wait for the batch jobs of a test (submitted by an earlier `run`) and import their results");
+    c->add_option("NAME", *name, "Test name")->required();
+    c->callback([=] {
+      SlurmOptions so;
+      RunOptions opt;
+      opt.adopt_only = true;
+      SlurmExecutor ex({.program = default_solver()}, so);
+      opt.executor = &ex;
+      finish_run(*name, run_test(fast::cli::global_options().db, *name, opt), false);
+    });
+  }
+  {
+    auto name = std::make_shared<std::string>();
+    auto* c = test->add_subcommand(
+        "status", "State of every run of a test; imports the batch jobs that have ended since the last look");
+    c->add_option("NAME", *name, "Test name")->required();
+    c->callback([=] {
+      const auto db = fast::cli::global_options().db;
+      bool batch = false;
+      for (const auto& r : load_test(db, *name).runs) batch |= r.status == RunStatus::running && !r.job.empty();
+      if (batch) {
+        SlurmOptions so;
+        so.poll_s = 0;
+        RunOptions opt;
+        opt.adopt_only = true;
+        opt.runner.poll_s = 0.05;
+        SlurmExecutor ex({.program = default_solver()}, so);
+        opt.executor = &ex;
+        opt.runner.look_once = true;
+        try {
+          run_test(db, *name, opt);
+        } catch (const fast::RuntimeError& e) {
+          fast::log::warn("{}", e.what());  // a runner holds the test: report without importing
+        }
+      }
+      print_status(db, *name);
+    });
+  }
+  {
+    auto name = std::make_shared<std::string>();
+    auto* c = test->add_subcommand("cancel", "Stop the batch jobs of a test (they checkpoint; `run` resumes them)");
+    c->add_option("NAME", *name, "Test name")->required();
+    c->callback([=] {
+      const auto db = fast::cli::global_options().db;
+      std::vector<std::int64_t> ids;
+      for (const auto& r : load_test(db, *name).runs)
+        if (r.status == RunStatus::running)
+          if (const auto id = parse_slurm_handle(r.job)) ids.push_back(*id);
+      if (ids.empty()) {
+        std::printf("test %s: no batch job to cancel\n", name->c_str());
+        return;
+      }
+      cancel_slurm_jobs(ids);
+      std::printf("test %s: asked %zu Slurm job(s) to stop; `fast aero test wait %s` records them\n", name->c_str(),
+                  ids.size(), name->c_str());
     });
   }
   // show

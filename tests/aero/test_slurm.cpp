@@ -1,0 +1,284 @@
+// The Slurm back end: the job script run by bash as Slurm would run it, then whole tests through a
+// real single-node Slurm cluster on loopback (scripts/slurm/local_cluster.sh: munged, slurmctld,
+// slurmd), against the same tests run by the local back end.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <fstream>
+#include <thread>
+
+#include "aero/aero_test.hpp"
+#include "aero/slurm.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "shapes.hpp"
+
+using namespace fast;
+using namespace fast::aero;
+
+namespace {
+
+constexpr double CD0 = 1.1;  // the fake solver's drag coefficient
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+int sh(const std::string& cmd) {
+  const int s = std::system(cmd.c_str());
+  return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+}
+
+struct Workspace {
+  std::filesystem::path dir, db, config, solver;
+};
+Workspace workspace(const std::string& name) {
+  Workspace w;
+  w.dir = aero_test::scratch(name);
+  w.db = w.dir / "fast.db";
+  w.config = aero_test::write_configuration(w.dir / "config");
+  w.solver = aero_test::write_fake_solver(w.dir / "bin", CD0);
+  return w;
+}
+TestSpec spec(const Workspace& w, const std::string& name) {
+  TestSpec s;
+  s.name = name;
+  s.manikin = w.config.string();
+  s.alpha = "80:100:20";
+  s.beta = "0";
+  s.airspeed_m_s = 40;
+  s.reynolds = 1e5;
+  return s;
+}
+SlurmOptions slurm_options() {
+  SlurmOptions o;
+  o.poll_s = 0.2;
+  return o;
+}
+RunOptions options(Executor* ex) {
+  RunOptions o;
+  o.executor = ex;
+  o.runner.poll_s = 0.05;
+  o.runner.report_interval_s = 1e9;
+  return o;
+}
+int count(const AeroTest& t, RunStatus s) {
+  int n = 0;
+  for (const auto& r : t.runs) n += r.status == s;
+  return n;
+}
+
+}  // namespace
+
+// The script as Slurm runs it (bash, #SBATCH lines are comments there): the solver runs in the run
+// folder with the case and output, its log goes to solver.log, its exit code to the marker, and a
+// checkpoint makes it a restart.
+TEST(SlurmJobScript, RunsTheSolverAndWritesTheMarker) {
+  const auto dir = aero_test::scratch("slurm-script");
+  const auto bin = dir / "bin" / "solver";
+  std::filesystem::create_directories(bin.parent_path());
+  write_file_atomic(bin, "#!/bin/sh\necho \"args: $*\"\necho \"threads $OMP_NUM_THREADS\"\nexit ${SOLVER_RC:-0}\n");
+  std::filesystem::permissions(bin, std::filesystem::perms::owner_all);
+  const auto run = dir / "run a";  // a space in the path
+  std::filesystem::create_directories(run / "output");
+  Job job{.id = 1, .label = "a+080.0_b+000.0", .run_dir = run, .case_file = "case.toml", .output_dir = "output"};
+  SlurmOptions o;
+  o.threads = 3;
+  o.partition = "long";
+  o.time_limit = "02:00:00";
+  o.sbatch_args = {"--qos=normal"};
+  const std::string script = slurm_job_script(job, o, bin);
+  for (const char* d : {"#SBATCH --partition=long", "#SBATCH --time=02:00:00", "#SBATCH --signal=B:USR1@120",
+                        "#SBATCH --cpus-per-task=3", "#SBATCH --ntasks=1", "#SBATCH --qos=normal", "#SBATCH --requeue"})
+    EXPECT_NE(script.find(d), std::string::npos) << d;
+  EXPECT_EQ(script.find("srun"), std::string::npos);  // one rank: the solver directly
+  write_file_atomic(run / "job.sbatch", script);
+  ASSERT_EQ(sh("bash '" + (run / "job.sbatch").string() + "' > /dev/null 2>&1"), 0);
+  EXPECT_EQ(slurp(run / "slurm.done"), "0\n");
+  const std::string log = slurp(run / "solver.log");
+  EXPECT_NE(log.find("args: case.toml -o output\n"), std::string::npos) << log;
+  EXPECT_NE(log.find("threads 3"), std::string::npos) << log;
+  // a checkpoint: --restart; a failing solver: its exit code in the marker and as the script's
+  write_file_atomic(run / "output" / "checkpoint.bin", "x");
+  EXPECT_EQ(sh("SOLVER_RC=3 bash '" + (run / "job.sbatch").string() + "' > /dev/null 2>&1"), 3);
+  EXPECT_EQ(slurp(run / "slurm.done"), "3\n");
+  EXPECT_NE(slurp(run / "solver.log").find("args: case.toml -o output --restart"), std::string::npos);
+  // several ranks go through srun
+  o.ranks = 4;
+  EXPECT_NE(slurm_job_script(job, o, bin).find("srun --ntasks=4 --cpus-per-task=3 "), std::string::npos);
+  EXPECT_EQ(parse_slurm_handle("slurm:42"), 42);
+  EXPECT_FALSE(parse_slurm_handle("slurm:4x").has_value());
+  EXPECT_FALSE(parse_slurm_handle("ssh:42").has_value());
+}
+
+// A real single-node cluster for each test of this suite.
+class SlurmCluster : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = aero_test::scratch("slurm-cluster-" + std::to_string(::getpid()));
+    const std::string script = std::string(FAST_SOURCE_DIR) + "/scripts/slurm/local_cluster.sh";
+    const int rc =
+        sh("bash '" + script + "' start '" + dir_.string() + "' > '" + (dir_ / "start.log").string() + "' 2>&1");
+    if (rc == 77) {
+      skip_ = "Slurm or munge not installed (apt install slurm-wlm munge; scripts/setup.sh does)";
+      return;
+    }
+    ASSERT_EQ(rc, 0) << slurp(dir_ / "start.log");
+    ::setenv("SLURM_CONF", (dir_ / "slurm.conf").c_str(), 1);
+    started_ = true;
+  }
+  static void TearDownTestSuite() {
+    if (started_)
+      sh("bash '" + std::string(FAST_SOURCE_DIR) + "/scripts/slurm/local_cluster.sh' stop '" + dir_.string() + "'");
+    ::unsetenv("SLURM_CONF");
+  }
+  void SetUp() override {
+    if (!skip_.empty()) GTEST_SKIP() << skip_;
+  }
+  static inline std::filesystem::path dir_;
+  static inline std::string skip_;
+  static inline bool started_ = false;
+};
+
+// A test run through Slurm: every run one batch job whose id is in the database and whose script
+// stays in the run folder; the coefficients equal those of the same test run by local processes.
+TEST_F(SlurmCluster, RunsATestAsTheLocalBackEndDoes) {
+  auto w = workspace("slurm-run");
+  create_test(w.db, spec(w, "through-slurm"));
+  create_test(w.db, spec(w, "local"));
+  SlurmExecutor ex({.program = w.solver}, slurm_options());
+  const auto report = run_test(w.db, "through-slurm", options(&ex));
+  EXPECT_EQ(report.summary.succeeded, 2);
+  EXPECT_EQ(report.summary.detached, 0);
+  RunOptions local;
+  local.solver.program = w.solver;
+  local.runner.poll_s = 0.02;
+  run_test(w.db, "local", local);
+  const auto a = load_results(w.db, "through-slurm"), b = load_results(w.db, "local");
+  ASSERT_EQ(a.results.size(), 2u);
+  ASSERT_EQ(b.results.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const auto& ra = a.runs[k];
+    EXPECT_EQ(ra.status, RunStatus::done);
+    EXPECT_TRUE(parse_slurm_handle(ra.job).has_value()) << ra.job;
+    const auto folder = std::filesystem::path(a.test.folder) / "runs" / ra.label;
+    EXPECT_TRUE(std::filesystem::exists(folder / "job.sbatch"));
+    EXPECT_EQ(slurp(folder / "slurm.done"), "0\n");
+    for (std::size_t c = 0; c < 9; ++c)
+      EXPECT_EQ(a.results.at(ra.id).mean[c], b.results.at(b.runs[k].id).mean[c]) << ra.label << " " << c;
+  }
+}
+
+// --detach: the runner submits and returns; the jobs go on; a later runner in adopt-only mode (the
+// `wait` command) picks them up by their stored ids, without a second submission, and imports them.
+TEST_F(SlurmCluster, DetachedJobsArePickedUpLater) {
+  auto w = workspace("slurm-detach");
+  create_test(w.db, spec(w, "detached"));
+  ::setenv("FAKE_SLEEP", "1", 1);
+  SlurmOptions so = slurm_options();
+  so.detach = true;
+  {
+    SlurmExecutor ex({.program = w.solver}, so);
+    const auto r = run_test(w.db, "detached", options(&ex));
+    EXPECT_EQ(r.summary.detached, 2);
+    EXPECT_EQ(r.summary.succeeded, 0);
+  }
+  ::unsetenv("FAKE_SLEEP");
+  const auto before = load_test(w.db, "detached");
+  EXPECT_EQ(count(before, RunStatus::running), 2);
+  SlurmExecutor ex({.program = w.solver}, slurm_options());
+  RunOptions o = options(&ex);
+  o.adopt_only = true;
+  const auto r = run_test(w.db, "detached", o);
+  EXPECT_EQ(r.summary.succeeded, 2);
+  const auto after = load_test(w.db, "detached");
+  EXPECT_EQ(count(after, RunStatus::done), 2);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(after.runs[k].job, before.runs[k].job);  // the same jobs, not submitted again
+    EXPECT_EQ(after.runs[k].attempts, 1);
+  }
+  EXPECT_EQ(load_results(w.db, "detached").results.size(), 2u);
+  // a local runner does not start a run that a Slurm job holds
+  create_test(w.db, spec(w, "held"));
+  so.detach = true;
+  ::setenv("FAKE_SLEEP", "30", 1);
+  {
+    SlurmExecutor dex({.program = w.solver}, so);
+    run_test(w.db, "held", options(&dex));
+  }
+  ::unsetenv("FAKE_SLEEP");
+  RunOptions local;
+  local.solver.program = w.solver;
+  EXPECT_THROW(run_test(w.db, "held", local), RuntimeError);
+  // cancelled: the solver stops (exit 143, checkpointed), the run goes back to pending, and the next
+  // run completes it
+  std::vector<std::int64_t> ids;
+  for (const auto& run : load_test(w.db, "held").runs) ids.push_back(*parse_slurm_handle(run.job));
+  cancel_slurm_jobs(ids);
+  const auto cancelled = run_test(w.db, "held", o);
+  EXPECT_EQ(cancelled.summary.interrupted, 2);
+  EXPECT_EQ(count(load_test(w.db, "held"), RunStatus::pending), 2);
+  SlurmExecutor again({.program = w.solver}, slurm_options());
+  EXPECT_EQ(run_test(w.db, "held", options(&again)).summary.succeeded, 2);
+}
+
+// kill -9 of an attached runner loses nothing: its jobs go on, the next runner adopts them.
+TEST_F(SlurmCluster, KilledRunnerLosesNothing) {
+  auto w = workspace("slurm-kill");
+  create_test(w.db, spec(w, "killed"));
+  ::setenv("FAKE_SLEEP", "2", 1);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    SlurmExecutor ex({.program = w.solver}, slurm_options());
+    try {
+      run_test(w.db, "killed", options(&ex));
+    } catch (...) {
+    }
+    ::_exit(0);
+  }
+  // wait until both jobs are submitted (their ids stored), then kill the runner
+  bool submitted = false;
+  for (int i = 0; i < 200 && !submitted; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    try {
+      const auto t = load_test(w.db, "killed");
+      submitted = !t.runs[0].job.empty() && !t.runs[1].job.empty();
+    } catch (const Error&) {
+    }
+  }
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, nullptr, 0);
+  ::unsetenv("FAKE_SLEEP");
+  ASSERT_TRUE(submitted);
+  SlurmExecutor ex({.program = w.solver}, slurm_options());
+  const auto r = run_test(w.db, "killed", options(&ex));
+  EXPECT_EQ(r.summary.succeeded, 2);
+  for (const auto& run : load_test(w.db, "killed").runs) {
+    EXPECT_EQ(run.status, RunStatus::done);
+    EXPECT_EQ(run.attempts, 1);  // adopted, not run twice
+  }
+}
+
+// A failing solver: the run is failed with the solver's own error line and the job id.
+TEST_F(SlurmCluster, FailedJobReportsTheSolversError) {
+  auto w = workspace("slurm-fail");
+  create_test(w.db, spec(w, "failing"));
+  ::setenv("FAKE_FAIL", "a+080", 1);
+  SlurmExecutor ex({.program = w.solver}, slurm_options());
+  const auto r = run_test(w.db, "failing", options(&ex));
+  ::unsetenv("FAKE_FAIL");
+  EXPECT_EQ(r.summary.failed, 1);
+  EXPECT_EQ(r.summary.succeeded, 1);
+  for (const auto& run : load_test(w.db, "failing").runs)
+    if (run.label.rfind("a+080", 0) == 0) {
+      EXPECT_EQ(run.status, RunStatus::failed);
+      EXPECT_NE(run.reason.find("exit code 3"), std::string::npos) << run.reason;
+      EXPECT_NE(run.reason.find("fake failure"), std::string::npos) << run.reason;
+      EXPECT_NE(run.reason.find("Slurm job"), std::string::npos) << run.reason;
+    }
+}
