@@ -108,6 +108,27 @@ TEST(SlurmJobScript, RunsTheSolverAndWritesTheMarker) {
   EXPECT_EQ(sh("SOLVER_RC=3 bash '" + (run / "job.sbatch").string() + "' > /dev/null 2>&1"), 3);
   EXPECT_EQ(slurp(run / "slurm.done"), "3\n");
   EXPECT_NE(slurp(run / "solver.log").find("args: case.toml -o output --restart"), std::string::npos);
+  // SIGUSR1 (Slurm's warning before the time limit): the solver is stopped with SIGTERM (it
+  // checkpoints), the job requeues itself (scontrol requeue $SLURM_JOB_ID) and writes no marker
+  const auto fake_bin = dir / "fake-bin";
+  std::filesystem::create_directories(fake_bin);
+  write_file_atomic(fake_bin / "scontrol", "#!/bin/sh\necho \"$*\" > \"$REQUEUE_LOG\"\n");
+  std::filesystem::permissions(fake_bin / "scontrol", std::filesystem::perms::owner_all);
+  write_file_atomic(bin,
+                    "#!/bin/sh\ntrap 'touch output/checkpoint.bin; echo stopped; exit 130' TERM\n"
+                    "echo sleeping\nsleep 30 & wait $!\n");
+  std::filesystem::permissions(bin, std::filesystem::perms::owner_all);
+  std::filesystem::remove(run / "output" / "checkpoint.bin");
+  std::filesystem::remove(run / "slurm.done");
+  const std::string q = "'" + run.string() + "'";
+  const int rc = sh("cd " + q + " && REQUEUE_LOG=" + q + "/requeue.log SLURM_JOB_ID=99 PATH='" + fake_bin.string() +
+                    "':$PATH bash job.sbatch >/dev/null 2>&1 & p=$!; for i in $(seq 200); do grep -q sleeping " + q +
+                    "/solver.log 2>/dev/null && break; sleep 0.05; done; kill -USR1 $p; wait $p");
+  EXPECT_EQ(rc, 0);
+  EXPECT_EQ(slurp(run / "requeue.log"), "requeue 99\n");
+  EXPECT_TRUE(std::filesystem::exists(run / "output" / "checkpoint.bin"));
+  EXPECT_FALSE(std::filesystem::exists(run / "slurm.done"));
+  EXPECT_NE(slurp(run / "solver.log").find("time limit near"), std::string::npos);
   // several ranks go through srun
   o.ranks = 4;
   EXPECT_NE(slurm_job_script(job, o, bin).find("srun --ntasks=4 --cpus-per-task=3 "), std::string::npos);
