@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "flow/block.hpp"
+
 namespace fast::flow {
 
 namespace {
@@ -20,11 +22,9 @@ std::pair<int, double> bracket(double x, int lo, int hi, Pos pos) {
   return {a, (x - pos(a)) / (pos(a + 1) - pos(a))};
 }
 
-// Trilinear interpolation of field f whose index i along each axis d lies at the face (i + 1)
-// when staggered[d], else at the cell centre (ghost centres included).
-double interpolate(const Grid& g, const Field& f, std::array<bool, 3> staggered, const std::array<double, 3>& x) {
-  int i0[3];
-  double w[3];
+// The low corner (global indices) and weights of the trilinear stencil of x.
+void stencil(const Grid& g, std::array<bool, 3> staggered, const std::array<double, 3>& x, int (&i0)[3],
+             double (&w)[3]) {
   for (int d = 0; d < 3; ++d) {
     const Axis& a = g.axes[d];
     const double* xc = g.metrics[d].xc();
@@ -37,6 +37,10 @@ double interpolate(const Grid& g, const Field& f, std::array<bool, 3> staggered,
     i0[d] = b.first;
     w[d] = b.second;
   }
+}
+
+// The interpolated value from the stencil's corner i0 in f's own indices.
+double combine(const Field& f, const int (&i0)[3], const double (&w)[3]) {
   double v = 0.0;
   for (int c = 0; c < 8; ++c) {
     const int di = c & 1, dj = (c >> 1) & 1, dk = (c >> 2) & 1;
@@ -44,6 +48,30 @@ double interpolate(const Grid& g, const Field& f, std::array<bool, 3> staggered,
     if (wt != 0.0) v += wt * f(i0[0] + di, i0[1] + dj, i0[2] + dk);
   }
   return v;
+}
+
+// Trilinear interpolation of field f whose index i along each axis d lies at the face (i + 1)
+// when staggered[d], else at the cell centre (ghost centres included).
+double interpolate(const Grid& g, const Field& f, std::array<bool, 3> staggered, const std::array<double, 3>& x) {
+  int i0[3];
+  double w[3];
+  stencil(g, staggered, x, i0, w);
+  return combine(f, i0, w);
+}
+
+// The value at x from this block's part of f, when the block owns the stencil (see
+// sample_point_share()), else -0.0.
+double interpolate_share(const Grid& g, const Block& b, const Field& f, std::array<bool, 3> staggered,
+                         const std::array<double, 3>& x) {
+  int i0[3];
+  double w[3];
+  stencil(g, staggered, x, i0, w);
+  for (int d = 0; d < 3; ++d) {
+    const int cell = std::max(i0[d], 0);
+    if (cell < b.offset[d] || cell >= b.offset[d] + b.local[d]) return -0.0;
+    i0[d] -= b.offset[d];
+  }
+  return combine(f, i0, w);
 }
 
 }  // namespace
@@ -57,6 +85,18 @@ Sample sample_point(const FlowSolver& s, const std::array<double, 3>& x) {
     out.velocity[d] = interpolate(s.grid(), st.u[d], stag, x);
   }
   out.pressure = interpolate(s.grid(), st.p, {false, false, false}, x);
+  return out;
+}
+
+std::array<double, 4> sample_point_share(const FlowSolver& s, const std::array<double, 3>& x) {
+  const auto& st = s.state();
+  std::array<double, 4> out{};
+  for (int d = 0; d < 3; ++d) {
+    std::array<bool, 3> stag{false, false, false};
+    stag[d] = true;
+    out[static_cast<std::size_t>(d)] = interpolate_share(s.grid(), s.block(), st.u[d], stag, x);
+  }
+  out[3] = interpolate_share(s.grid(), s.block(), st.p, {false, false, false}, x);
   return out;
 }
 

@@ -17,6 +17,13 @@ struct Sample {
 
 Sample sample_point(const FlowSolver& solver, const std::array<double, 3>& x);
 
+// This rank's share of the sample at x on a distributed solver: {u, v, w, p} (m/s, m^2/s^2), each
+// value computed here when this rank owns the low corner of its interpolation stencil (the block
+// holding the cell of that corner, the -1 ghost counting with cell 0) and -0.0 otherwise. -0.0 is
+// the additive identity, so a sum over the ranks gives every value bitwise as its owner computed
+// it, with the arithmetic of sample_point() on the whole grid. One rank: sample_point().
+std::array<double, 4> sample_point_share(const FlowSolver& solver, const std::array<double, 3>& x);
+
 // Cell-centred vorticity (1/s) at cell (i, j, k): the mean of the edge values around the centre.
 std::array<double, 3> cell_vorticity(const FlowSolver& solver, int i, int j, int k);
 

@@ -24,6 +24,7 @@
 #include "flow/force_statistics.hpp"
 #include "flow/immersed_case.hpp"
 #include "flow/probes.hpp"
+#include "flow/rank_io.hpp"
 #include "flow/sgs_output_fields.hpp"
 #include "flow/vtk_writer.hpp"
 
@@ -90,8 +91,25 @@ struct Outputs {
   double density = 1.0;
 };
 
+// Collective on several ranks: each value comes from the rank that owns its stencil, summed with
+// the other ranks' -0.0 (sample_point_share()), so every rank gets the rows.
 void sample_probes(const FlowCase& c, const FlowSolver& s, Outputs& out) {
   const auto& st = s.state();
+  if (s.block().reducer.ranks() > 1) {
+    std::vector<double> v;
+    for (const auto& probe : c.probes)
+      for (const auto& x : probe.points)
+        for (double q : sample_point_share(s, x)) v.push_back(q);
+    s.block().reducer.sum(v);
+    std::size_t at = 0;
+    for (std::size_t p = 0; p < c.probes.size(); ++p)
+      for (const auto& x : c.probes[p].points) {
+        out.probes[p].rows.push_back({static_cast<double>(st.step), st.time, x[0], x[1], x[2], v[at], v[at + 1],
+                                      v[at + 2], c.density * v[at + 3]});
+        at += 4;
+      }
+    return;
+  }
   for (std::size_t p = 0; p < c.probes.size(); ++p)
     for (const auto& x : c.probes[p].points) {
       Sample v = sample_point(s, x);
@@ -163,17 +181,23 @@ void write_bodies_vtp(const ImmersedSetup& imm, const fs::path& path) {
   write_vtp(path, all);
 }
 
-// The output tables of the case; on a restart they keep the rows up to the checkpoint.
+// The output tables of the case; on a restart they keep the rows up to the checkpoint. files =
+// false (the ranks other than 0 of a run on several ranks): the history and probe tables in memory
+// only, no folder, no resumed rows, no series.
 Outputs open_outputs(const FlowCase& c, const ImmersedSetup& imm, const FieldStatistics& statistics,
-                     const std::optional<ForceReference>& reference, const fs::path& dir, const FlowState* resumed) {
-  fs::create_directories(dir / "probes");
-  if (c.output.vtk) fs::create_directories(dir / "fields");
+                     const std::optional<ForceReference>& reference, const fs::path& dir, const FlowState* resumed,
+                     bool files = true) {
+  if (files) {
+    fs::create_directories(dir / "probes");
+    if (c.output.vtk) fs::create_directories(dir / "fields");
+  }
   Outputs out;
   out.dir = dir;
   out.statistics = statistics.enabled() ? &statistics : nullptr;
   out.density = c.density;
   out.history = Table{dir / "history.csv", history_columns, {}};
   for (const auto& p : c.probes) out.probes.push_back(Table{dir / "probes" / (p.name + ".csv"), probe_columns, {}});
+  if (!files) return out;
   if (!imm.bodies.empty()) {
     out.forces = Table{dir / "forces.csv", forces_columns(imm.bodies, reference.has_value()), {}};
     if (imm.surface_check) {
@@ -258,9 +282,11 @@ void record_step(const FlowCase& c, const FlowSolver& solver, const ImmersedSetu
   if (c.output.probe_every > 0 && st.step % c.output.probe_every == 0) sample_probes(c, solver, out);
 }
 
-// summary.json of the run (layout in docs/flow.md).
+// summary.json of the run (layout in docs/flow.md); kinetic_energy and max_divergence of the final
+// state (m^2/s^2, 1/s), computed by all ranks beforehand.
 nlohmann::json summary_json(const FlowCase& c, const FlowSolver& solver, const RunResult& result, const Outputs& out,
-                            const std::optional<ForceReference>& reference, const std::string& failure) {
+                            const std::optional<ForceReference>& reference, const std::string& failure,
+                            double kinetic_energy, double max_divergence) {
   const auto& tm = solver.timings();
   nlohmann::json j;
   j["case"] = c.name;
@@ -278,8 +304,8 @@ nlohmann::json summary_json(const FlowCase& c, const FlowSolver& solver, const R
   j["pressure_method"] = solver.pressure_method();
   j["time_split_s"] = {
       {"momentum", tm.momentum_s}, {"subgrid", tm.subgrid_s}, {"pressure", tm.pressure_s}, {"other", tm.other_s}};
-  j["kinetic_energy"] = solver.kinetic_energy();
-  j["max_divergence"] = solver.max_divergence();
+  j["kinetic_energy"] = kinetic_energy;
+  j["max_divergence"] = max_divergence;
   j["grid"] = grid_json(c.grid);
   // statistics of the whole force history (a restart's resumed rows included), docs/flow.md
   if (out.forces) {
@@ -295,18 +321,33 @@ nlohmann::json summary_json(const FlowCase& c, const FlowSolver& solver, const R
   return j;
 }
 
+// The cases the solver does not run on several ranks yet: one InputError line naming the key.
+void check_several_ranks(const FlowCase& c, int ranks) {
+  const std::string why = fmt::format(" on {} MPI ranks (they run on one rank so far)", ranks);
+  if (!c.immersed.bodies.empty())
+    throw InputError(
+        ErrorContext{.file = c.immersed.bodies.front().where, .key = "body", .expected = "no immersed bodies" + why});
+  if (c.immersed.les.model != LesCase::Model::none)
+    throw InputError(ErrorContext{.key = "les.model", .expected = "\"none\"" + why});
+  if (c.statistics.enabled) throw InputError(ErrorContext{.key = "statistics", .expected = "no [statistics]" + why});
+}
+
 }  // namespace
 
 RunResult run_flow_case(const RunOptions& opt) {
-  // 1. read and validate everything before any work
+  // several ranks (started by mpirun): rank 0 writes every output, from the state gathered into
+  // a whole-grid solver; the decisions around the writes are rank 0's, broadcast (rank_io.hpp)
+  const RankGroup ranks;
+  // 1. read and validate everything before any work (every rank reads the case)
   Config cfg = Config::from_file(opt.case_file, opt.overrides);
   FlowCase c = read_case(cfg);
+  if (ranks.several()) check_several_ranks(c, ranks.size());
   check_forces_case(c.immersed.forces, c.time.end);
   const std::optional<ForceReference> force_reference =
       resolve_force_reference(c.immersed.forces.reference, c.boundaries, c.density);
   const fs::path dir = opt.output_dir.empty() ? fs::path(c.name + "-out") : opt.output_dir;
   const fs::path checkpoint = dir / "checkpoint.bin";
-  if (opt.restart && !fs::exists(checkpoint))
+  if (opt.restart && !ranks.agree(fs::exists(checkpoint)))
     throw InputError(ErrorContext{.file = checkpoint.string(),
                                   .key = "--restart",
                                   .detail = "no checkpoint to restart from in the output folder"});
@@ -314,10 +355,26 @@ RunResult run_flow_case(const RunOptions& opt) {
 
   // 2. the solver (allocates every work array once), bodies and subgrid model, the initial state
   FlowSolver solver(c.grid, c.boundaries, c.solver);
+  // several ranks: rank 0's whole-grid copy of the state, the one the outputs are written from
+  std::unique_ptr<FlowSolver> whole;
+  if (ranks.several() && ranks.root()) {
+    SolverSettings one = c.solver;
+    one.single_rank = true;
+    whole = std::make_unique<FlowSolver>(c.grid, c.boundaries, one);
+  }
+  const FlowSolver& io = whole ? *whole : solver;  // what rank 0 writes
+  auto gather = [&] {
+    if (ranks.several()) gather_state(solver, whole.get());
+  };
   ImmersedSetup imm = setup_immersed(c.immersed, solver);
   FieldStatistics statistics(c.statistics, c.grid);  // time averages ([statistics])
   if (opt.restart) {
-    read_checkpoint(checkpoint, solver, &statistics);
+    if (ranks.several()) {
+      ranks.on_root([&] { read_checkpoint(checkpoint, *whole, &statistics); });
+      scatter_state(whole.get(), solver);
+    } else {
+      read_checkpoint(checkpoint, solver, &statistics);
+    }
     log::info("restarted from {} at step {}, t = {} s", checkpoint.string(), solver.state().step, solver.state().time);
   } else {
     apply_initial_condition(c.initial, solver);
@@ -327,19 +384,28 @@ RunResult run_flow_case(const RunOptions& opt) {
   log::info("pressure solver: {}", solver.pressure_method());
 
   // 3. outputs
-  cfg.write_resolved(dir / "case.resolved.toml");
-  Outputs out = open_outputs(c, imm, statistics, force_reference, dir, opt.restart ? &solver.state() : nullptr);
+  Outputs out;
+  ranks.on_root([&] {
+    cfg.write_resolved(dir / "case.resolved.toml");
+    out = open_outputs(c, imm, statistics, force_reference, dir, opt.restart ? &solver.state() : nullptr);
+  });
+  if (!ranks.root()) out = open_outputs(c, imm, statistics, force_reference, dir, nullptr, false);
   auto& st = solver.state();
   const std::int64_t start_step = st.step;
   if (!opt.restart) {
     if (!c.probes.empty()) sample_probes(c, solver, out);
-    if (c.output.vtk && c.output.vtk_interval > 0) write_fields(c, solver, imm, out);
+    if (c.output.vtk && c.output.vtk_interval > 0) {
+      gather();
+      ranks.on_root([&] { write_fields(c, io, imm, out); });
+    }
   }
 
   // 4. the time loop: Δt, step, blow-up check, outputs
   install_stop_handlers();
   const auto t0 = clock_type::now();
   auto wall = [&] { return std::chrono::duration<double>(clock_type::now() - t0).count(); };
+  // rank 0's wall clock, for the decisions every rank must take alike (checkpoint and table writes)
+  auto agreed_wall = [&] { return ranks.broadcast(wall()); };
   double last_checkpoint_wall = 0.0, last_table_wall = 0.0;
   double next_vtk = c.output.vtk_interval > 0
                         ? (std::floor(st.time / c.output.vtk_interval + 1e-9) + 1) * c.output.vtk_interval
@@ -347,36 +413,44 @@ RunResult run_flow_case(const RunOptions& opt) {
   std::int64_t last_checkpoint_step = start_step;
   const double t_end = c.time.end, eps = 1e-12 * t_end;
   std::unique_ptr<Progress> progress;
-  if (opt.progress) progress = std::make_unique<Progress>(c.name, 1000, "permille of t_end");
+  if (opt.progress && ranks.root()) progress = std::make_unique<Progress>(c.name, 1000, "permille of t_end");
   RunResult result;
   result.output_dir = dir;
   result.status = "completed";
   std::string failure;
-  // A write of the run's outputs; one that fails (a full disk: RuntimeError naming the file and the
-  // cause) fails the run with its message, status "failed". After a failure (or a blow-up) writes are
-  // best effort: a second error is logged, never thrown over the first. Returns whether it worked.
+  // A write of the run's outputs (by rank 0; every rank learns how it went); one that fails (a full
+  // disk: RuntimeError naming the file and the cause) fails the run with its message, status
+  // "failed". After a failure (or a blow-up) writes are best effort: a second error is logged, never
+  // thrown over the first. Returns whether it worked.
   auto guarded_write = [&](auto&& write) {
-    try {
-      write();
-      return true;
-    } catch (const RuntimeError& e) {
-      if (failure.empty()) {
-        // this run's checkpoint, or the one it restarted from (a fresh run's old file is not its own)
-        failure = last_checkpoint_step > start_step || opt.restart
-                      ? fmt::format("{}; stopped at step {}, the last checkpoint ({}, step {}) is kept", e.what(),
-                                    st.step, checkpoint.string(), last_checkpoint_step)
-                      : fmt::format("{}; stopped at step {}, no checkpoint written", e.what(), st.step);
-        result.status = "failed";
-      } else {
-        log::warn("after the failure, not written either: {}", e.what());
+    bool ok = true;
+    std::string error;
+    if (ranks.root()) {
+      try {
+        write();
+      } catch (const RuntimeError& e) {
+        ok = false;
+        error = e.what();
       }
-      return false;
     }
+    if (ranks.agree(ok)) return true;
+    error = ranks.broadcast(error);
+    if (failure.empty()) {
+      // this run's checkpoint, or the one it restarted from (a fresh run's old file is not its own)
+      failure = last_checkpoint_step > start_step || opt.restart
+                    ? fmt::format("{}; stopped at step {}, the last checkpoint ({}, step {}) is kept", error, st.step,
+                                  checkpoint.string(), last_checkpoint_step)
+                    : fmt::format("{}; stopped at step {}, no checkpoint written", error, st.step);
+      result.status = "failed";
+    } else {
+      log::warn("after the failure, not written either: {}", error);
+    }
+    return false;
   };
   StepLimits lim = solver.limits();  // of the current velocity; recomputed once after each step
   while (st.time < t_end - eps) {
     if (c.time.max_steps > 0 && st.step >= c.time.max_steps) break;
-    if (stop_requested()) {
+    if (ranks.any(stop_requested())) {
       result.status = "interrupted";
       break;
     }
@@ -395,21 +469,23 @@ RunResult run_flow_case(const RunOptions& opt) {
     }
     record_step(c, solver, imm, force_reference, statistics, dt, lim_step, cfl, ke, wall(), out);
     if (c.output.vtk && st.time >= next_vtk - eps) {
-      if (!guarded_write([&] { write_fields(c, solver, imm, out); })) break;
+      gather();
+      if (!guarded_write([&] { write_fields(c, io, imm, out); })) break;
       while (next_vtk <= st.time + eps) next_vtk += c.output.vtk_interval;
     }
     const bool ck_steps = c.output.checkpoint_every > 0 && st.step % c.output.checkpoint_every == 0;
-    if (ck_steps || wall() - last_checkpoint_wall > c.output.checkpoint_wall_interval) {
+    if (ck_steps || agreed_wall() - last_checkpoint_wall > c.output.checkpoint_wall_interval) {
       // tables before the checkpoint: a kill between the two leaves rows past the older checkpoint,
       // which a restart drops and writes again; the other order would lose rows
       if (!guarded_write([&] { write_tables(out); })) break;
-      last_table_wall = wall();
-      if (!guarded_write([&] { write_checkpoint(checkpoint, solver, &statistics); })) break;
-      last_checkpoint_wall = wall();
+      last_table_wall = agreed_wall();
+      gather();
+      if (!guarded_write([&] { write_checkpoint(checkpoint, io, &statistics); })) break;
+      last_checkpoint_wall = agreed_wall();
       last_checkpoint_step = st.step;
-    } else if (wall() - last_table_wall > 10.0) {
+    } else if (agreed_wall() - last_table_wall > 10.0) {
       if (!guarded_write([&] { write_tables(out); })) break;
-      last_table_wall = wall();
+      last_table_wall = agreed_wall();
     }
     if (progress)
       progress->update(static_cast<std::int64_t>(1000.0 * st.time / t_end),
@@ -424,22 +500,32 @@ RunResult run_flow_case(const RunOptions& opt) {
   //    (tables before the checkpoint, as in the loop)
   result.wall_s = wall();
   if (failure.empty() && st.time >= t_end - eps) {
-    if (!c.probes.empty() && (out.probes.empty() || out.probes[0].rows.empty() ||
-                              out.probes[0].rows.back()[0] != static_cast<double>(st.step)))
+    // rank 0 holds the resumed rows and the series: its view decides
+    if (ranks.agree(ranks.root() && !c.probes.empty() &&
+                    (out.probes.empty() || out.probes[0].rows.empty() ||
+                     out.probes[0].rows.back()[0] != static_cast<double>(st.step))))
       sample_probes(c, solver, out);
-    if (c.output.vtk && (out.pvd->entries().empty() || out.pvd->entries().back().time < st.time))
-      guarded_write([&] { write_fields(c, solver, imm, out); });
+    if (ranks.agree(ranks.root() && c.output.vtk &&
+                    (out.pvd->entries().empty() || out.pvd->entries().back().time < st.time))) {
+      gather();
+      guarded_write([&] { write_fields(c, io, imm, out); });
+    }
   }
   guarded_write([&] { write_tables(out); });
-  if (failure.empty()) guarded_write([&] { write_checkpoint(checkpoint, solver, &statistics); });
+  if (failure.empty()) {
+    gather();
+    guarded_write([&] { write_checkpoint(checkpoint, io, &statistics); });
+  }
+  const double final_energy = solver.kinetic_energy(), final_divergence = solver.max_divergence();
   result.steps = st.step - start_step;
   result.final_step = st.step;
   result.time = st.time;
   result.ns_per_cell_step =
       result.steps > 0 ? 1e9 * result.wall_s / (static_cast<double>(c.grid.cells()) * result.steps) : 0.0;
   guarded_write([&] {
-    write_file_atomic(dir / "summary.json",
-                      summary_json(c, solver, result, out, force_reference, failure).dump(2) + "\n");
+    write_file_atomic(
+        dir / "summary.json",
+        summary_json(c, solver, result, out, force_reference, failure, final_energy, final_divergence).dump(2) + "\n");
   });
   if (!failure.empty()) throw RuntimeError(failure);
   log::info("{}: {} steps to t = {:.6g} s in {:.2f} s ({:.1f} ns/cell/step); outputs in {}", result.status,

@@ -1,0 +1,54 @@
+#pragma once
+// The outputs of a run on several MPI ranks (issue 13): rank 0 writes every file, the other ranks
+// take part in the collective steps around the writes.
+//
+//   RankGroup      the ranks of MPI_COMM_WORLD (one rank when MPI is not initialised): rank 0's
+//                  decisions and wall clock broadcast to all, the stop flag agreed among all, and
+//                  work done on rank 0 alone whose fast::Error is rethrown on every rank (same
+//                  kind, same message), so that all ranks leave a run together.
+//   gather_state   the state of a distributed solver (velocity, pressure, step, time, Δt) copied
+//                  into a whole-grid solver on rank 0, in the global layout of one rank's arrays:
+//                  interior cells from their owner, the ghost layers of the six domain faces from
+//                  the ranks next to them (the regions tile the ghosted global array exactly).
+//   scatter_state  the inverse: every rank's block, ghosts included, from rank 0's whole-grid
+//                  state (a ghost that stands for a neighbour's cell gets that cell's value, as a
+//                  halo exchange would give it).
+// Both are collective over the solver's decomposition; with one rank they are never needed (the
+// solver is the whole grid), and calling them is an error.
+
+#include <functional>
+#include <string>
+
+#include "flow/solver.hpp"
+
+namespace fast::flow {
+
+class RankGroup {
+ public:
+  RankGroup();  // MPI_COMM_WORLD when MPI is initialised, else one rank
+  int size() const { return size_; }
+  int rank() const { return rank_; }
+  bool root() const { return rank_ == 0; }
+  bool several() const { return size_ > 1; }
+  // Rank 0's value on every rank.
+  bool agree(bool root_value) const;
+  double broadcast(double root_value) const;
+  std::string broadcast(const std::string& root_value) const;
+  // True on every rank when it is true on any rank (the stop flag of SIGINT/SIGTERM).
+  bool any(bool local) const;
+  // Run `work` on rank 0 only; a fast::Error it throws is thrown on every rank (InputError or
+  // RuntimeError, the same one-line message), other exceptions propagate on rank 0 only.
+  void on_root(const std::function<void()>& work) const;
+
+ private:
+  int size_ = 1, rank_ = 0;
+};
+
+// Collective: copy the state of `distributed` (this rank's block) into `whole` on rank 0 (a
+// FlowSolver of the same case with SolverSettings::single_rank; null on the other ranks).
+void gather_state(const FlowSolver& distributed, FlowSolver* whole);
+// Collective: set every rank's block of `distributed` (ghosts included), step, time and Δt from
+// `whole` on rank 0 (null on the other ranks).
+void scatter_state(const FlowSolver* whole, FlowSolver& distributed);
+
+}  // namespace fast::flow
