@@ -414,8 +414,10 @@ TEST(FlowMpiCli, SigtermToOneRankStopsBothAndTheRunResumes) {
   fs::remove_all(dir);
 }
 
-// Bad input on several ranks: one error line (rank 0's), a non-zero exit, no output folder; the
-// cases the solver does not run on several ranks yet are refused naming their key.
+// Bad input on several ranks: one error line (rank 0's), the same non-zero exit on every rank, no
+// output folder; the cases the solver does not run on several ranks yet are refused naming their
+// key. Each rank runs under a shell that records its own exit code (rc.<rank>), and mpirun is told
+// not to kill the job at the first non-zero exit, so a rank left waiting would hang the test.
 TEST(FlowMpiCli, BadInputOnSeveralRanksIsOneLineAndWritesNothing) {
   const fs::path dir = fresh_dir("bad");
   write_case(dir, taylor_green);
@@ -430,8 +432,17 @@ TEST(FlowMpiCli, BadInputOnSeveralRanksIsOneLineAndWritesNothing) {
                          Bad{"--ranks-layout 2by1", "--ranks-layout", 2},
                          Bad{"--restart", "--restart", 2}}) {
     SCOPED_TRACE(bad.args);
-    const auto r = run_flow(dir, 2, "-o out " + bad.args);
-    EXPECT_EQ(r.code, bad.code) << r.err;
+    for (int rank : {0, 1}) fs::remove(dir / ("rc." + std::to_string(rank)));
+    const auto r = run_cli(dir,
+                           std::string("OMP_NUM_THREADS=1 ") + MPIEXEC +
+                               " --allow-run-as-root --oversubscribe --mca orte_abort_on_non_zero_status 0 -np 2 "
+                               "sh -c '\"$0\" \"$@\"; echo $? > rc.$OMPI_COMM_WORLD_RANK' " +
+                               FAST_FLOW_BINARY,
+                           "case.toml --no-progress -q -o out " + bad.args);
+    for (int rank : {0, 1}) {
+      const std::string code = slurp(dir / ("rc." + std::to_string(rank)));
+      EXPECT_EQ(code, std::to_string(bad.code) + "\n") << "rank " << rank << ": " << r.err;
+    }
     EXPECT_EQ(error_lines(r.err), 1) << r.err;
     EXPECT_NE(r.err.find(bad.says), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(dir / "out")) << "a refused run wrote its output folder";
