@@ -373,12 +373,13 @@ long long json_integer(const std::string& json, const std::string& key) {
 TEST(FlowMpiCli, SigtermToOneRankStopsBothAndTheRunResumes) {
   const fs::path dir = fresh_dir("sigterm");
   write_case(dir, channel);
-  const std::string args = "case.toml --no-progress -q -o cut --set time.max_steps=1000000000 "
-                           "--set output.checkpoint_every=5 --set output.probe_every=1";
+  const std::string args =
+      "case.toml --no-progress -q -o cut --set time.max_steps=1000000000 "
+      "--set output.checkpoint_every=5 --set output.probe_every=1";
   // exec: the shell becomes mpirun, so the ranks are the children of this pid
-  const pid_t mpirun = spawn("cd " + dir.string() + " && exec env OMP_NUM_THREADS=1 " + MPIEXEC +
-                             " --allow-run-as-root --oversubscribe -np 2 " + FAST_FLOW_BINARY + " " + args +
-                             " > cut.out 2> cut.err");
+  const pid_t mpirun =
+      spawn("cd " + dir.string() + " && exec env OMP_NUM_THREADS=1 " + MPIEXEC +
+            " --allow-run-as-root --oversubscribe -np 2 " + FAST_FLOW_BINARY + " " + args + " > cut.out 2> cut.err");
   ASSERT_GT(mpirun, 0);
   std::vector<pid_t> ranks;
   const auto t0 = std::chrono::steady_clock::now();
@@ -401,8 +402,8 @@ TEST(FlowMpiCli, SigtermToOneRankStopsBothAndTheRunResumes) {
   EXPECT_EQ(read_state(dir / "cut" / "checkpoint.bin").step, stopped);
   EXPECT_EQ(read_csv(dir / "cut" / "history.csv").rows.back()[0], static_cast<double>(stopped));
   // resume to 5 steps past the stop; the uninterrupted runs to the same step on 2 and on 1 rank
-  const std::string until = " --set output.checkpoint_every=5 --set output.probe_every=1 --set time.max_steps=" +
-                            std::to_string(stopped + 5);
+  const std::string until =
+      " --set output.checkpoint_every=5 --set output.probe_every=1 --set time.max_steps=" + std::to_string(stopped + 5);
   const auto resumed = run_flow(dir, 2, "-o cut --restart" + until);
   ASSERT_EQ(resumed.code, 0) << resumed.err;
   ASSERT_EQ(run_flow(dir, 2, "-o whole2" + until).code, 0);
@@ -424,13 +425,14 @@ TEST(FlowMpiCli, BadInputOnSeveralRanksIsOneLineAndWritesNothing) {
   struct Bad {
     std::string args, says;
     int code;
+    std::string case_file = "case.toml";
   };
-  for (const Bad& bad : {Bad{"--set grid.x.colls=3", "grid.x.colls", 2},
-                         Bad{"--set les.model=\\\"vreman\\\"", "les.model", 2},
-                         Bad{"--set statistics.every=2", "statistics", 2},
-                         Bad{"--ranks-layout 3x1", "parallel.pencils", 2},
-                         Bad{"--ranks-layout 2by1", "--ranks-layout", 2},
-                         Bad{"--restart", "--restart", 2}}) {
+  const std::string sphere = std::string(FAST_SOURCE_DIR) + "/examples/validation/sphere-re100/case.toml";
+  for (const Bad& bad :
+       {Bad{"--set grid.x.colls=3", "grid.x.colls", 2}, Bad{"", "body: expected no immersed bodies", 2, sphere},
+        Bad{"--set les.model=\\\"vreman\\\"", "les.model", 2}, Bad{"--set statistics.every=2", "statistics", 2},
+        Bad{"--ranks-layout 3x1", "parallel.pencils", 2}, Bad{"--ranks-layout 2by1", "--ranks-layout", 2},
+        Bad{"--restart", "--restart", 2}}) {
     SCOPED_TRACE(bad.args);
     for (int rank : {0, 1}) fs::remove(dir / ("rc." + std::to_string(rank)));
     const auto r = run_cli(dir,
@@ -438,7 +440,7 @@ TEST(FlowMpiCli, BadInputOnSeveralRanksIsOneLineAndWritesNothing) {
                                " --allow-run-as-root --oversubscribe --mca orte_abort_on_non_zero_status 0 -np 2 "
                                "sh -c '\"$0\" \"$@\"; echo $? > rc.$OMPI_COMM_WORLD_RANK' " +
                                FAST_FLOW_BINARY,
-                           "case.toml --no-progress -q -o out " + bad.args);
+                           bad.case_file + " --no-progress -q -o out " + bad.args);
     for (int rank : {0, 1}) {
       const std::string code = slurp(dir / ("rc." + std::to_string(rank)));
       EXPECT_EQ(code, std::to_string(bad.code) + "\n") << "rank " << rank << ": " << r.err;
@@ -459,5 +461,26 @@ TEST(FlowMpiCli, RanksLayoutSplitsAlongZ) {
   ASSERT_EQ(r.code, 0) << r.err;
   expect_tables_close(dir / "z2" / "history.csv", dir / "one" / "history.csv");
   expect_states_close(dir / "z2" / "checkpoint.bin", dir / "one" / "checkpoint.bin");
+  fs::remove_all(dir);
+}
+
+// A write that fails on rank 0 (a full disk, FAST_FAULT_FULL_DISK, docs/reliability.md) stops
+// every rank at the same point: each exits 1, one error line names the file and the cause,
+// summary.json says "failed", and the checkpoint before the failed one is kept.
+TEST(FlowMpiCli, AFailedWriteOnRankZeroStopsEveryRank) {
+  const fs::path dir = fresh_dir("full");
+  write_case(dir, taylor_green);
+  const auto r = run_cli(dir,
+                         std::string("OMP_NUM_THREADS=1 FAST_FAULT_FULL_DISK=checkpoint.bin:2 ") + MPIEXEC +
+                             " --allow-run-as-root --oversubscribe --mca orte_abort_on_non_zero_status 0 -np 2 "
+                             "sh -c '\"$0\" \"$@\"; echo $? > rc.$OMPI_COMM_WORLD_RANK' " +
+                             FAST_FLOW_BINARY,
+                         "case.toml --no-progress -q -o out --set output.checkpoint_every=5");
+  for (int rank : {0, 1}) EXPECT_EQ(slurp(dir / ("rc." + std::to_string(rank))), "1\n") << "rank " << rank << r.err;
+  EXPECT_EQ(error_lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+  const std::string summary = slurp(dir / "out" / "summary.json");
+  EXPECT_NE(summary.find("\"status\": \"failed\""), std::string::npos) << summary;
+  EXPECT_EQ(read_state(dir / "out" / "checkpoint.bin").step, 5);
   fs::remove_all(dir);
 }
