@@ -61,6 +61,9 @@ void RankGroup::on_root(const std::function<void()>& work) const {
     } catch (const Error& e) {
       kind = e.kind() == Error::Kind::Input ? 1 : 2;
       message = e.what();
+    } catch (const std::exception& e) {  // e.g. a filesystem error: a failure at run time
+      kind = 2;
+      message = e.what();
     }
   }
   MPI_Bcast(&kind, 1, MPI_INT, 0, MPI_COMM_WORLD);

@@ -37,7 +37,8 @@ class RankGroup {
   // True on every rank when it is true on any rank (the stop flag of SIGINT/SIGTERM).
   bool any(bool local) const;
   // Run `work` on rank 0 only; a fast::Error it throws is thrown on every rank (InputError or
-  // RuntimeError, the same one-line message), other exceptions propagate on rank 0 only.
+  // RuntimeError, the same one-line message), another std::exception as a RuntimeError with its
+  // message. One rank: `work` itself, its exceptions unchanged.
   void on_root(const std::function<void()>& work) const;
 
  private:

@@ -431,6 +431,10 @@ RunResult run_flow_case(const RunOptions& opt) {
       } catch (const RuntimeError& e) {
         ok = false;
         error = e.what();
+      } catch (const std::exception& e) {
+        if (!ranks.several()) throw;  // one rank: as before, not a write failure
+        ok = false;                   // several: the other ranks must learn of it
+        error = e.what();
       }
     }
     if (ranks.agree(ok)) return true;
