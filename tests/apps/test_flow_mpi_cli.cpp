@@ -484,3 +484,17 @@ TEST(FlowMpiCli, AFailedWriteOnRankZeroStopsEveryRank) {
   EXPECT_EQ(read_state(dir / "out" / "checkpoint.bin").step, 5);
   fs::remove_all(dir);
 }
+
+// mpirun -np 1: one rank, the plain run's outputs bit for bit (the same code path).
+TEST(FlowMpiCli, OneRankUnderMpirunIsThePlainRun) {
+  const fs::path dir = fresh_dir("np1");
+  write_case(dir, channel);
+  ASSERT_EQ(run_flow(dir, 1, "-o plain").code, 0);
+  const auto r =
+      run_cli(dir, std::string("OMP_NUM_THREADS=1 ") + MPIEXEC + " --allow-run-as-root -np 1 " + FAST_FLOW_BINARY,
+              "case.toml --no-progress -q -o np1");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(slurp(dir / "np1" / "checkpoint.bin"), slurp(dir / "plain" / "checkpoint.bin"));
+  EXPECT_EQ(slurp(dir / "np1" / "probes" / "wall.csv"), slurp(dir / "plain" / "probes" / "wall.csv"));
+  fs::remove_all(dir);
+}
