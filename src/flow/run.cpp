@@ -328,7 +328,10 @@ void check_several_ranks(const FlowCase& c, int ranks) {
     throw InputError(
         ErrorContext{.file = c.immersed.bodies.front().where, .key = "body", .expected = "no immersed bodies" + why});
   if (c.immersed.les.model != LesCase::Model::none)
-    throw InputError(ErrorContext{.key = "les.model", .expected = "\"none\"" + why});
+    throw InputError(
+        ErrorContext{.key = "les.model",
+                     .value = c.immersed.les.model == LesCase::Model::vreman ? "\"vreman\"" : "\"dynamic-vreman\"",
+                     .expected = "\"none\"" + why});
   if (c.statistics.enabled) throw InputError(ErrorContext{.key = "statistics", .expected = "no [statistics]" + why});
 }
 
