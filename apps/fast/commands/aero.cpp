@@ -79,11 +79,12 @@ void finish_run(const std::string& name, const TestRunReport& r, bool detach) {
   if (detach) return;
   // stopped (Ctrl-C) with runs left: not a success; 130 after SIGINT
   if (remaining > 0 || r.summary.detached > 0)
-    throw fast::cli::Exit{fast::stop_requested() ? fast::interrupted_exit_code() : 1,
-                          fmt::format("interrupted: {} run(s) of test {} remain ({} interrupted, {} not started, {} "
-                                      "still in the cluster); run `fast aero test run {}` again to continue",
-                                      remaining + r.summary.detached, name, r.summary.interrupted,
-                                      r.summary.not_started, r.summary.detached, name)};
+    throw fast::cli::Exit{
+        fast::stop_requested() ? fast::interrupted_exit_code() : 1,
+        fmt::format("interrupted: {} run(s) of test {} remain ({} interrupted, {} not started{}); run `fast aero test "
+                    "run {}` again to continue",
+                    remaining + r.summary.detached, name, r.summary.interrupted, r.summary.not_started,
+                    r.summary.detached ? fmt::format(", {} still in the cluster", r.summary.detached) : "", name)};
 }
 
 // One line per run: status, batch job and its Slurm state, attempts, reason.
