@@ -16,6 +16,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "shapes.hpp"
+#include "slurm_cluster.hpp"
 
 using namespace fast;
 using namespace fast::aero;
@@ -30,8 +31,7 @@ std::string slurp(const std::filesystem::path& p) {
 }
 
 int sh(const std::string& cmd) {
-  const int s = std::system(cmd.c_str());
-  return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+  return aero_test::shell(cmd);
 }
 
 struct Workspace {
@@ -136,35 +136,6 @@ TEST(SlurmJobScript, RunsTheSolverAndWritesTheMarker) {
   EXPECT_FALSE(parse_slurm_handle("slurm:4x").has_value());
   EXPECT_FALSE(parse_slurm_handle("ssh:42").has_value());
 }
-
-// A real single-node cluster for each test of this suite.
-class SlurmCluster : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = aero_test::scratch("slurm-cluster-" + std::to_string(::getpid()));
-    const std::string script = std::string(FAST_SOURCE_DIR) + "/scripts/slurm/local_cluster.sh";
-    const int rc =
-        sh("bash '" + script + "' start '" + dir_.string() + "' > '" + (dir_ / "start.log").string() + "' 2>&1");
-    if (rc == 77) {
-      skip_ = "Slurm or munge not installed (apt install slurm-wlm munge; scripts/setup.sh does)";
-      return;
-    }
-    ASSERT_EQ(rc, 0) << slurp(dir_ / "start.log");
-    ::setenv("SLURM_CONF", (dir_ / "slurm.conf").c_str(), 1);
-    started_ = true;
-  }
-  static void TearDownTestSuite() {
-    if (started_)
-      sh("bash '" + std::string(FAST_SOURCE_DIR) + "/scripts/slurm/local_cluster.sh' stop '" + dir_.string() + "'");
-    ::unsetenv("SLURM_CONF");
-  }
-  void SetUp() override {
-    if (!skip_.empty()) GTEST_SKIP() << skip_;
-  }
-  static inline std::filesystem::path dir_;
-  static inline std::string skip_;
-  static inline bool started_ = false;
-};
 
 // A test run through Slurm: every run one batch job whose id is in the database and whose script
 // stays in the run folder; the coefficients equal those of the same test run by local processes.
