@@ -12,7 +12,7 @@
 #include <thread>
 
 #include "aero/aero_test.hpp"
-#include "aero/slurm.hpp"
+#include "aero/batch.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "shapes.hpp"
@@ -55,8 +55,8 @@ TestSpec spec(const Workspace& w, const std::string& name) {
   s.reynolds = 1e5;
   return s;
 }
-SlurmOptions slurm_options() {
-  SlurmOptions o;
+BatchOptions slurm_options() {
+  BatchOptions o;
   o.poll_s = 0.2;
   return o;
 }
@@ -87,12 +87,12 @@ TEST(SlurmJobScript, RunsTheSolverAndWritesTheMarker) {
   const auto run = dir / "run a";  // a space in the path
   std::filesystem::create_directories(run / "output");
   Job job{.id = 1, .label = "a+080.0_b+000.0", .run_dir = run, .case_file = "case.toml", .output_dir = "output"};
-  SlurmOptions o;
+  BatchOptions o;
   o.threads = 3;
   o.partition = "long";
   o.time_limit = "02:00:00";
   o.sbatch_args = {"--qos=normal"};
-  const std::string script = slurm_job_script(job, o, bin);
+  const std::string script = slurm_job_script(job, o, bin, run.string());
   for (const char* d : {"#SBATCH --partition=long", "#SBATCH --time=02:00:00", "#SBATCH --signal=B:USR1@120",
                         "#SBATCH --cpus-per-task=3", "#SBATCH --ntasks=1", "#SBATCH --qos=normal", "#SBATCH --requeue"})
     EXPECT_NE(script.find(d), std::string::npos) << d;
@@ -131,7 +131,7 @@ TEST(SlurmJobScript, RunsTheSolverAndWritesTheMarker) {
   EXPECT_NE(slurp(run / "solver.log").find("time limit near"), std::string::npos);
   // several ranks go through srun
   o.ranks = 4;
-  EXPECT_NE(slurm_job_script(job, o, bin).find("srun --ntasks=4 --cpus-per-task=3 "), std::string::npos);
+  EXPECT_NE(slurm_job_script(job, o, bin, run.string()).find("srun --ntasks=4 --cpus-per-task=3 "), std::string::npos);
   EXPECT_EQ(parse_slurm_handle("slurm:42"), 42);
   EXPECT_FALSE(parse_slurm_handle("slurm:4x").has_value());
   EXPECT_FALSE(parse_slurm_handle("ssh:42").has_value());
@@ -143,7 +143,7 @@ TEST_F(SlurmCluster, RunsATestAsTheLocalBackEndDoes) {
   auto w = workspace("slurm-run");
   create_test(w.db, spec(w, "through-slurm"));
   create_test(w.db, spec(w, "local"));
-  SlurmExecutor ex({.program = w.solver}, slurm_options());
+  BatchExecutor ex({.program = w.solver}, slurm_options());
   const auto report = run_test(w.db, "through-slurm", options(&ex));
   EXPECT_EQ(report.summary.succeeded, 2);
   EXPECT_EQ(report.summary.detached, 0);
@@ -172,10 +172,10 @@ TEST_F(SlurmCluster, DetachedJobsArePickedUpLater) {
   auto w = workspace("slurm-detach");
   create_test(w.db, spec(w, "detached"));
   ::setenv("FAKE_SLEEP", "1", 1);
-  SlurmOptions so = slurm_options();
+  BatchOptions so = slurm_options();
   so.detach = true;
   {
-    SlurmExecutor ex({.program = w.solver}, so);
+    BatchExecutor ex({.program = w.solver}, so);
     const auto r = run_test(w.db, "detached", options(&ex));
     EXPECT_EQ(r.summary.detached, 2);
     EXPECT_EQ(r.summary.succeeded, 0);
@@ -183,7 +183,7 @@ TEST_F(SlurmCluster, DetachedJobsArePickedUpLater) {
   ::unsetenv("FAKE_SLEEP");
   const auto before = load_test(w.db, "detached");
   EXPECT_EQ(count(before, RunStatus::running), 2);
-  SlurmExecutor ex({.program = w.solver}, slurm_options());
+  BatchExecutor ex({.program = w.solver}, slurm_options());
   RunOptions o = options(&ex);
   o.adopt_only = true;
   const auto r = run_test(w.db, "detached", o);
@@ -200,7 +200,7 @@ TEST_F(SlurmCluster, DetachedJobsArePickedUpLater) {
   so.detach = true;
   ::setenv("FAKE_SLEEP", "30", 1);
   {
-    SlurmExecutor dex({.program = w.solver}, so);
+    BatchExecutor dex({.program = w.solver}, so);
     run_test(w.db, "held", options(&dex));
   }
   ::unsetenv("FAKE_SLEEP");
@@ -209,13 +209,13 @@ TEST_F(SlurmCluster, DetachedJobsArePickedUpLater) {
   EXPECT_THROW(run_test(w.db, "held", local), RuntimeError);
   // cancelled: the solver stops (exit 143, checkpointed), the run goes back to pending, and the next
   // run completes it
-  std::vector<std::int64_t> ids;
-  for (const auto& run : load_test(w.db, "held").runs) ids.push_back(*parse_slurm_handle(run.job));
-  cancel_slurm_jobs(ids);
+  std::vector<BatchHandle> ids;
+  for (const auto& run : load_test(w.db, "held").runs) ids.push_back(*parse_batch_handle(run.job));
+  cancel_batch_jobs(ids);
   const auto cancelled = run_test(w.db, "held", o);
   EXPECT_EQ(cancelled.summary.interrupted, 2);
   EXPECT_EQ(count(load_test(w.db, "held"), RunStatus::pending), 2);
-  SlurmExecutor again({.program = w.solver}, slurm_options());
+  BatchExecutor again({.program = w.solver}, slurm_options());
   EXPECT_EQ(run_test(w.db, "held", options(&again)).summary.succeeded, 2);
 }
 
@@ -226,7 +226,7 @@ TEST_F(SlurmCluster, KilledRunnerLosesNothing) {
   ::setenv("FAKE_SLEEP", "2", 1);
   const pid_t pid = ::fork();
   if (pid == 0) {
-    SlurmExecutor ex({.program = w.solver}, slurm_options());
+    BatchExecutor ex({.program = w.solver}, slurm_options());
     try {
       run_test(w.db, "killed", options(&ex));
     } catch (...) {
@@ -247,7 +247,7 @@ TEST_F(SlurmCluster, KilledRunnerLosesNothing) {
   ::waitpid(pid, nullptr, 0);
   ::unsetenv("FAKE_SLEEP");
   ASSERT_TRUE(submitted);
-  SlurmExecutor ex({.program = w.solver}, slurm_options());
+  BatchExecutor ex({.program = w.solver}, slurm_options());
   const auto r = run_test(w.db, "killed", options(&ex));
   EXPECT_EQ(r.summary.succeeded, 2);
   for (const auto& run : load_test(w.db, "killed").runs) {
@@ -261,7 +261,7 @@ TEST_F(SlurmCluster, FailedJobReportsTheSolversError) {
   auto w = workspace("slurm-fail");
   create_test(w.db, spec(w, "failing"));
   ::setenv("FAKE_FAIL", "a+080", 1);
-  SlurmExecutor ex({.program = w.solver}, slurm_options());
+  BatchExecutor ex({.program = w.solver}, slurm_options());
   const auto r = run_test(w.db, "failing", options(&ex));
   ::unsetenv("FAKE_FAIL");
   EXPECT_EQ(r.summary.failed, 1);

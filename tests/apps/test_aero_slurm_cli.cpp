@@ -56,7 +56,7 @@ TEST_F(SlurmCluster, CliDetachStatusWaitCancel) {
   ASSERT_EQ(r.code, 0) << r.err;
   r = run(dir, "aero test cancel u");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("asked 2 Slurm job(s) to stop"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("asked 2 slurm job(s) to stop"), std::string::npos) << r.out;
   r = run(dir, "aero test wait u");
   EXPECT_EQ(r.code, 1) << r.err;  // runs remain
   EXPECT_NE(r.err.find("2 interrupted"), std::string::npos) << r.err;
@@ -69,5 +69,5 @@ TEST_F(SlurmCluster, CliDetachStatusWaitCancel) {
   EXPECT_EQ(r.code, 2) << r.err;
   r = run(dir, "aero test run u --detach --solver " + solver.string());
   EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_NE(r.err.find("--detach needs --backend slurm"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--detach needs a batch back end"), std::string::npos) << r.err;
 }

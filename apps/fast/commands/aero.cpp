@@ -13,9 +13,9 @@
 #include <optional>
 
 #include "aero/aero_test.hpp"
+#include "aero/batch.hpp"
 #include "aero/coefficients.hpp"
 #include "aero/fit_plots.hpp"
-#include "aero/slurm.hpp"
 #include "command.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
@@ -42,10 +42,15 @@ std::string fmt_value(double v, int prec = 4) {
 
 // --backend and the Slurm options of `fast aero test run`.
 void add_slurm_options(CLI::App* c, const std::shared_ptr<std::string>& backend,
-                       const std::shared_ptr<SlurmOptions>& o) {
-  c->add_option("--backend", *backend, "Where the runs go: local (child processes) or slurm (sbatch)")
-      ->check(CLI::IsMember({"local", "slurm"}))
+                       const std::shared_ptr<BatchOptions>& o) {
+  c->add_option("--backend", *backend,
+                "Where the runs go: local (child processes), slurm (sbatch here), ssh (processes on --host), "
+                "ssh+slurm (sbatch on --host)")
+      ->check(CLI::IsMember({"local", "slurm", "ssh", "ssh+slurm"}))
       ->capture_default_str();
+  c->add_option("--host", o->host, "ssh destination for the ssh back ends ([user@]host or an ssh_config alias)");
+  c->add_option("--remote-dir", o->remote_dir, "Folder on the host for the run folders")->capture_default_str();
+  c->add_option("--remote-fast", o->remote_program, "The solver on the host (default: fast-flow in its PATH)");
   c->add_option("--partition", o->partition, "Slurm partition");
   c->add_option("--account", o->account, "Slurm account");
   c->add_option("--time", o->time_limit, "Slurm time limit per job, [D-]HH:MM:SS (requeued from its checkpoint)");
@@ -54,13 +59,28 @@ void add_slurm_options(CLI::App* c, const std::shared_ptr<std::string>& backend,
   c->add_option("--sbatch-arg", o->sbatch_args, "A further sbatch option (repeatable), e.g. --qos=long");
 }
 
-std::unique_ptr<Executor> make_executor(const std::string& backend, const RunOptions& run, SlurmOptions slurm) {
-  if (backend != "slurm") {
-    if (slurm.detach) throw fast::InputError("--detach needs --backend slurm");
+std::unique_ptr<Executor> make_executor(const std::string& backend, const RunOptions& run, BatchOptions batch) {
+  if (backend == "local") {
+    if (batch.detach) throw fast::InputError("--detach needs a batch back end (--backend slurm, ssh or ssh+slurm)");
+    if (!batch.host.empty()) throw fast::InputError("--host needs --backend ssh or ssh+slurm");
     return std::make_unique<LocalExecutor>(run.solver, run.jobs);
   }
-  slurm.threads = run.threads;
-  return std::make_unique<SlurmExecutor>(run.solver, slurm);
+  const bool remote = backend != "slurm";
+  if (remote && batch.host.empty())
+    throw fast::InputError(fast::ErrorContext{.key = "--host", .expected = "the machine for --backend " + backend});
+  if (!remote && !batch.host.empty()) throw fast::InputError("--host needs --backend ssh or ssh+slurm");
+  batch.scheduler = backend != "ssh";
+  batch.threads = run.threads;
+  return std::make_unique<BatchExecutor>(run.solver, batch);
+}
+
+// The batch back end holding a test's running runs (from their stored handles), for status, wait
+// and cancel; nullopt when no run is a batch job.
+std::optional<BatchOptions> backend_of(const std::filesystem::path& db, const std::string& name) {
+  for (const auto& r : load_test(db, name).runs)
+    if (r.status == RunStatus::running)
+      if (const auto h = parse_batch_handle(r.job)) return options_for_handle(*h);
+  return std::nullopt;
 }
 
 // The end of `run` and `wait`: one summary line; failures and leftovers as a non-zero exit.
@@ -91,7 +111,7 @@ void finish_run(const std::string& name, const TestRunReport& r, bool detach) {
 void print_status(const std::filesystem::path& db, const std::string& name) {
   const AeroTest t = load_test(db, name);
   int done = 0, failed = 0, running = 0, pending = 0;
-  std::printf("%-24s %-8s %-14s %-28s %s\n", "run", "status", "job", "slurm state", "attempts, reason");
+  std::printf("%-24s %-8s %-14s %-28s %s\n", "run", "status", "job", "job state", "attempts, reason");
   for (const auto& r : t.runs) {
     done += r.status == RunStatus::done;
     failed += r.status == RunStatus::failed;
@@ -99,7 +119,7 @@ void print_status(const std::filesystem::path& db, const std::string& name) {
     pending += r.status == RunStatus::pending;
     std::string state;
     if (r.status == RunStatus::running)
-      if (const auto id = parse_slurm_handle(r.job)) state = slurm_job_state(*id);
+      if (const auto h = parse_batch_handle(r.job)) state = batch_job_state(*h);
     std::printf("%-24s %-8s %-14s %-28s %d%s%s\n", r.label.c_str(), to_string(r.status),
                 r.job.empty() ? "-" : r.job.c_str(), state.empty() ? "-" : state.c_str(), r.attempts,
                 r.reason.empty() ? "" : ", ", r.reason.c_str());
@@ -209,7 +229,7 @@ void setup(CLI::App& root) {
     auto o = std::make_shared<RunOptions>();
     auto solver = std::make_shared<std::string>();
     auto backend = std::make_shared<std::string>("local");
-    auto slurm = std::make_shared<SlurmOptions>();
+    auto slurm = std::make_shared<BatchOptions>();
     auto* c = test->add_subcommand("run", "Run the pending runs of a test (resumable; Ctrl-C stops cleanly)");
     c->add_option("NAME", *name, "Test name")->required();
     c->add_option("--jobs", o->jobs, "Concurrent runs (local back end)")->capture_default_str();
@@ -232,12 +252,17 @@ void setup(CLI::App& root) {
         "wait", "Wait for the batch jobs of a test (submitted by an earlier `run`) and import their results");
     c->add_option("NAME", *name, "Test name")->required();
     c->callback([=] {
-      SlurmOptions so;
+      const auto db = fast::cli::global_options().db;
+      const auto so = backend_of(db, *name);
+      if (!so) {
+        std::printf("test %s: no batch job to wait for\n", name->c_str());
+        return;
+      }
       RunOptions opt;
       opt.adopt_only = true;
-      SlurmExecutor ex({.program = default_solver()}, so);
+      BatchExecutor ex({.program = default_solver()}, *so);
       opt.executor = &ex;
-      finish_run(*name, run_test(fast::cli::global_options().db, *name, opt), false);
+      finish_run(*name, run_test(db, *name, opt), false);
     });
   }
   {
@@ -247,15 +272,13 @@ void setup(CLI::App& root) {
     c->add_option("NAME", *name, "Test name")->required();
     c->callback([=] {
       const auto db = fast::cli::global_options().db;
-      bool batch = false;
-      for (const auto& r : load_test(db, *name).runs) batch |= r.status == RunStatus::running && !r.job.empty();
-      if (batch) {
-        SlurmOptions so;
+      if (auto found = backend_of(db, *name)) {
+        BatchOptions so = *found;
         so.poll_s = 0;
         RunOptions opt;
         opt.adopt_only = true;
         opt.runner.poll_s = 0.05;
-        SlurmExecutor ex({.program = default_solver()}, so);
+        BatchExecutor ex({.program = default_solver()}, so);
         opt.executor = &ex;
         opt.runner.look_once = true;
         try {
@@ -273,17 +296,17 @@ void setup(CLI::App& root) {
     c->add_option("NAME", *name, "Test name")->required();
     c->callback([=] {
       const auto db = fast::cli::global_options().db;
-      std::vector<std::int64_t> ids;
+      std::vector<BatchHandle> jobs;
       for (const auto& r : load_test(db, *name).runs)
         if (r.status == RunStatus::running)
-          if (const auto id = parse_slurm_handle(r.job)) ids.push_back(*id);
-      if (ids.empty()) {
+          if (const auto h = parse_batch_handle(r.job)) jobs.push_back(*h);
+      if (jobs.empty()) {
         std::printf("test %s: no batch job to cancel\n", name->c_str());
         return;
       }
-      cancel_slurm_jobs(ids);
-      std::printf("test %s: asked %zu Slurm job(s) to stop; `fast aero test wait %s` records them\n", name->c_str(),
-                  ids.size(), name->c_str());
+      cancel_batch_jobs(jobs);
+      std::printf("test %s: asked %zu %s job(s) to stop; `fast aero test wait %s` records them\n", name->c_str(),
+                  jobs.size(), jobs.front().backend.c_str(), name->c_str());
     });
   }
   // show
