@@ -12,10 +12,10 @@
 // its own process group (so that one Ctrl-C reaches the runner, which forwards exactly one SIGTERM),
 // and with PR_SET_PDEATHSIG so that a child stops if the runner dies.
 //
-// A batch back end (BatchExecutor, batch.hpp: Slurm, SSH, SSH + Slurm) writes a job script into the run folder and submits
-// it; its jobs outlive the runner: handle() names a started job for the database, adopt() lets a
-// later runner take it over, and interrupt_all() detaches instead of stopping the jobs. Nothing else
-// changes: jobs are self-contained case folders and results are read from them afterwards.
+// A batch back end (BatchExecutor, batch.hpp: Slurm, SSH, SSH + Slurm) writes a job script into the run folder and
+// submits it; its jobs outlive the runner: handle() names a started job for the database, adopt() lets a later runner
+// take it over, and interrupt_all() detaches instead of stopping the jobs. Nothing else changes: jobs are
+// self-contained case folders and results are read from them afterwards.
 
 #include <chrono>
 #include <cstdint>
