@@ -18,8 +18,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
 )
-# for the tests only (FAST_TARGETS=all, as scripts/test.sh asks): a single-node Slurm cluster
-if [ "${FAST_TARGETS:-}" = all ]; then packages+=(slurm-wlm munge); fi
+# for the tests only (FAST_TARGETS=all, as scripts/test.sh asks): a single-node Slurm cluster and an sshd
+if [ "${FAST_TARGETS:-}" = all ]; then packages+=(slurm-wlm munge openssh-server openssh-client rsync); fi
 
 missing=()
 for p in "${packages[@]}"; do

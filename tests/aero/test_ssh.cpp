@@ -1,0 +1,174 @@
+// The ssh back ends against a real sshd on loopback (tests/aero/ssh_host.hpp): run folders copied
+// to the host with rsync, the solver started there (ssh: a detached process; ssh+slurm: a Slurm
+// job of the host's cluster), results copied back; compared with the same test run locally.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "aero/aero_test.hpp"
+#include "aero/batch.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "shapes.hpp"
+#include "ssh_host.hpp"
+
+using namespace fast;
+using namespace fast::aero;
+
+namespace {
+
+struct Workspace {
+  std::filesystem::path dir, db, config, solver;
+};
+Workspace workspace(const std::string& name) {
+  Workspace w;
+  w.dir = aero_test::scratch(name);
+  w.db = w.dir / "fast.db";
+  w.config = aero_test::write_configuration(w.dir / "config");
+  w.solver = aero_test::write_fake_solver(w.dir / "bin", 1.1);
+  return w;
+}
+TestSpec spec(const Workspace& w, const std::string& name) {
+  TestSpec s;
+  s.name = name;
+  s.manikin = w.config.string();
+  s.alpha = "80:100:20";
+  s.beta = "0";
+  s.airspeed_m_s = 40;
+  s.reynolds = 1e5;
+  return s;
+}
+RunOptions options(Executor* ex) {
+  RunOptions o;
+  o.executor = ex;
+  o.runner.poll_s = 0.05;
+  o.runner.report_interval_s = 1e9;
+  return o;
+}
+// The local run of the same test, for comparison.
+TestResults local_results(const Workspace& w, const std::string& name) {
+  create_test(w.db, spec(w, name));
+  RunOptions o;
+  o.solver.program = w.solver;
+  o.runner.poll_s = 0.02;
+  run_test(w.db, name, o);
+  return load_results(w.db, name);
+}
+void expect_same_coefficients(const TestResults& a, const TestResults& b) {
+  ASSERT_EQ(a.results.size(), 2u);
+  ASSERT_EQ(b.results.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k)
+    for (std::size_t c = 0; c < 9; ++c)
+      EXPECT_EQ(a.results.at(a.runs[k].id).mean[c], b.results.at(b.runs[k].id).mean[c]) << a.runs[k].label << c;
+}
+// A solver on the host that sleeps first: ssh passes no environment, so the delay is in the program.
+std::filesystem::path sleepy(const Workspace& w, int seconds) {
+  const auto p = w.dir / "bin" / ("sleepy-" + std::to_string(seconds));
+  write_file_atomic(p,
+                    "#!/bin/sh\nFAKE_SLEEP=" + std::to_string(seconds) + " exec '" + w.solver.string() + "' \"$@\"\n");
+  std::filesystem::permissions(p, std::filesystem::perms::owner_all);
+  return p;
+}
+
+}  // namespace
+
+TEST_F(SshHost, RunsATestOnTheHostAsLocally) {
+  auto w = workspace("ssh-run");
+  create_test(w.db, spec(w, "remote"));
+  BatchOptions o;
+  o.host = "fasttest";
+  o.scheduler = false;
+  o.remote_dir = (w.dir / "on-host").string();
+  o.remote_program = w.solver.string();
+  o.poll_s = 0.2;
+  BatchExecutor ex({}, o);
+  EXPECT_EQ(ex.name(), "ssh");
+  EXPECT_EQ(run_test(w.db, "remote", options(&ex)).summary.succeeded, 2);
+  const auto a = load_results(w.db, "remote");
+  for (const auto& r : a.runs) {
+    const auto h = parse_batch_handle(r.job);
+    ASSERT_TRUE(h.has_value()) << r.job;
+    EXPECT_EQ(h->backend, "ssh");
+    EXPECT_EQ(h->host, "fasttest");
+    EXPECT_EQ(h->folder, (w.dir / "on-host" / "remote" / "runs" / r.label).string());
+    EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(h->folder) / "output" / "forces.csv"));  // ran there
+    EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(a.test.folder) / "runs" / r.label / "output" /
+                                        "forces.csv"));  // and came back
+  }
+  expect_same_coefficients(a, local_results(w, "here"));
+}
+
+// Detached processes on the host: cancelled (SIGTERM to the process group: the solver stops as an
+// interrupted one), picked up by a later runner as resumable, and completed by the next run.
+TEST_F(SshHost, DetachedCancelledAndResumed) {
+  auto w = workspace("ssh-detach");
+  create_test(w.db, spec(w, "remote"));
+  BatchOptions o;
+  o.host = "fasttest";
+  o.scheduler = false;
+  o.remote_dir = (w.dir / "on-host").string();
+  o.remote_program = sleepy(w, 30).string();
+  o.poll_s = 0.2;
+  o.detach = true;
+  {
+    BatchExecutor ex({}, o);
+    EXPECT_EQ(run_test(w.db, "remote", options(&ex)).summary.detached, 2);
+  }
+  std::vector<BatchHandle> jobs;
+  for (const auto& r : load_test(w.db, "remote").runs) {
+    ASSERT_EQ(r.status, RunStatus::running);
+    const auto h = parse_batch_handle(r.job);
+    ASSERT_TRUE(h.has_value());
+    EXPECT_EQ(batch_job_state(*h), "running");
+    jobs.push_back(*h);
+  }
+  cancel_batch_jobs(jobs);
+  o.detach = false;
+  BatchExecutor waiter({}, o);
+  RunOptions wait = options(&waiter);
+  wait.adopt_only = true;
+  EXPECT_EQ(run_test(w.db, "remote", wait).summary.interrupted, 2);
+  for (const auto& r : load_test(w.db, "remote").runs) EXPECT_EQ(r.status, RunStatus::pending);
+  o.remote_program = w.solver.string();
+  BatchExecutor again({}, o);
+  EXPECT_EQ(run_test(w.db, "remote", options(&again)).summary.succeeded, 2);
+  expect_same_coefficients(load_results(w.db, "remote"), local_results(w, "here"));
+}
+
+// A host that cannot be reached: the run fails with ssh's own message, nothing hangs.
+TEST_F(SshHost, UnreachableHostIsAFailedRunWithSshsMessage) {
+  auto w = workspace("ssh-unreachable");
+  create_test(w.db, spec(w, "nowhere"));
+  BatchOptions o;
+  o.host = "no-such-host.invalid";
+  o.scheduler = false;
+  BatchExecutor ex({}, o);
+  const auto r = run_test(w.db, "nowhere", options(&ex));
+  EXPECT_EQ(r.summary.failed, 2);
+  for (const auto& run : load_test(w.db, "nowhere").runs) {
+    EXPECT_EQ(run.status, RunStatus::failed);
+    EXPECT_NE(run.reason.find("no-such-host.invalid"), std::string::npos) << run.reason;
+  }
+}
+
+TEST_F(SshSlurmHost, RunsATestThroughTheHostsSlurm) {
+  auto w = workspace("ssh-slurm");
+  create_test(w.db, spec(w, "cluster"));
+  BatchOptions o;
+  o.host = "fasttest";
+  o.remote_dir = (w.dir / "on-login-node").string();
+  o.remote_program = w.solver.string();
+  o.poll_s = 0.2;
+  BatchExecutor ex({}, o);
+  EXPECT_EQ(ex.name(), "ssh+slurm");
+  EXPECT_EQ(run_test(w.db, "cluster", options(&ex)).summary.succeeded, 2);
+  const auto a = load_results(w.db, "cluster");
+  for (const auto& r : a.runs) {
+    const auto h = parse_batch_handle(r.job);
+    ASSERT_TRUE(h.has_value()) << r.job;
+    EXPECT_EQ(h->backend, "ssh+slurm");
+    EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(a.test.folder) / "runs" / r.label / "slurm.done"));
+  }
+  expect_same_coefficients(a, local_results(w, "here"));
+}
