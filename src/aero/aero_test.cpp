@@ -419,6 +419,7 @@ TestRunReport run_test(const std::filesystem::path& database, const std::string&
     log::info("test {}: nothing to run ({} complete, {} failed)", t.name, report.skipped_done, report.skipped_failed);
     return report;
   }
+  ex->preflight();
   install_stop_handlers();
   log::info("test {}: {} run(s) to do with {} at a time, {} thread(s) each ({})", t.name, jobs.size(),
             ex->slots() >= static_cast<int>(jobs.size()) ? "all" : std::to_string(ex->slots()), o.threads, ex->name());

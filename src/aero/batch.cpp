@@ -302,6 +302,27 @@ BatchExecutor::BatchExecutor(SolverCommand command, BatchOptions options) : opti
   positive("--max-jobs", options_.max_jobs);
 }
 
+void BatchExecutor::preflight() {
+  const std::string& host = options_.host;
+  if (options_.scheduler) on_host_checked(host, "squeue -h -o %i > /dev/null", "squeue");
+  if (host.empty()) return;
+  const std::string prog = program_.string();
+  const CommandOutput c = on_host(host, fmt::format("command -v {} > /dev/null", sh_quoted(prog)));
+  if (c.exit_code == 255)
+    throw RuntimeError(fmt::format("--backend {}: cannot reach {}: {}", name(), host, one_line(c.out)));
+  if (c.exit_code != 0)
+    throw RuntimeError(
+        fmt::format("--backend {}: the solver {} is not on {} (install FAST there, or give "
+                    "--remote-fast PATH)",
+                    name(), prog, host));
+  const std::string probe = (std::filesystem::path(options_.remote_dir) / ".fast-write-probe").string();
+  const CommandOutput w = on_host(host, fmt::format("mkdir -p {0} && head -c 65536 /dev/zero > {1} && rm -f {1}",
+                                                    sh_quoted(options_.remote_dir), sh_quoted(probe)));
+  if (w.exit_code != 0)
+    throw RuntimeError(fmt::format("--backend {}: cannot write into {} on {}: {}", name(), options_.remote_dir, host,
+                                   one_line(w.out)));
+}
+
 void BatchExecutor::start(const Job& job) {
   const std::filesystem::path dir = std::filesystem::absolute(job.run_dir);
   Job j = job;

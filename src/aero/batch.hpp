@@ -101,6 +101,9 @@ class BatchExecutor final : public Executor {
   void interrupt_all() override;
   std::string handle(std::int64_t job_id) const override;
   bool adopt(const Job& job, const std::string& handle) override;
+  // Slurm answers (squeue); with a host: it answers over ssh, the solver is there (command -v),
+  // remote_dir can be written (a file is written and removed there).
+  void preflight() override;
 
  private:
   struct Tracked {

@@ -70,6 +70,9 @@ class Executor {
   // Take over a job that an earlier runner started, by its handle: wait_one() then reports it (at
   // once when it has already ended). False when the handle is not this back end's.
   virtual bool adopt(const Job& /*job*/, const std::string& /*handle*/) { return false; }
+  // Checks made once before anything is started or recorded (a host that answers, a solver there,
+  // a folder it can write): RuntimeError naming what is missing.
+  virtual void preflight() {}
 };
 
 // The last line of a solver log that says "error", else its last non-empty line (≤ 300 characters).

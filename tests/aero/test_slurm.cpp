@@ -45,11 +45,11 @@ Workspace workspace(const std::string& name) {
   w.solver = aero_test::write_fake_solver(w.dir / "bin", CD0);
   return w;
 }
-TestSpec spec(const Workspace& w, const std::string& name) {
+TestSpec spec(const Workspace& w, const std::string& name, const std::string& alpha = "80:100:20") {
   TestSpec s;
   s.name = name;
   s.manikin = w.config.string();
-  s.alpha = "80:100:20";
+  s.alpha = alpha;
   s.beta = "0";
   s.airspeed_m_s = 40;
   s.reynolds = 1e5;
@@ -141,20 +141,20 @@ TEST(SlurmJobScript, RunsTheSolverAndWritesTheMarker) {
 // stays in the run folder; the coefficients equal those of the same test run by local processes.
 TEST_F(SlurmCluster, RunsATestAsTheLocalBackEndDoes) {
   auto w = workspace("slurm-run");
-  create_test(w.db, spec(w, "through-slurm"));
-  create_test(w.db, spec(w, "local"));
+  create_test(w.db, spec(w, "through-slurm", "80:110:10"));
+  create_test(w.db, spec(w, "local", "80:110:10"));
   BatchExecutor ex({.program = w.solver}, slurm_options());
   const auto report = run_test(w.db, "through-slurm", options(&ex));
-  EXPECT_EQ(report.summary.succeeded, 2);
+  EXPECT_EQ(report.summary.succeeded, 4);
   EXPECT_EQ(report.summary.detached, 0);
   RunOptions local;
   local.solver.program = w.solver;
   local.runner.poll_s = 0.02;
   run_test(w.db, "local", local);
   const auto a = load_results(w.db, "through-slurm"), b = load_results(w.db, "local");
-  ASSERT_EQ(a.results.size(), 2u);
-  ASSERT_EQ(b.results.size(), 2u);
-  for (std::size_t k = 0; k < 2; ++k) {
+  ASSERT_EQ(a.results.size(), 4u);
+  ASSERT_EQ(b.results.size(), 4u);
+  for (std::size_t k = 0; k < 4; ++k) {
     const auto& ra = a.runs[k];
     EXPECT_EQ(ra.status, RunStatus::done);
     EXPECT_TRUE(parse_slurm_handle(ra.job).has_value()) << ra.job;
@@ -273,4 +273,46 @@ TEST_F(SlurmCluster, FailedJobReportsTheSolversError) {
       EXPECT_NE(run.reason.find("fake failure"), std::string::npos) << run.reason;
       EXPECT_NE(run.reason.find("Slurm job"), std::string::npos) << run.reason;
     }
+}
+
+// `scancel` of one job from outside (no signal option: Slurm's own SIGTERM, then SIGKILL): reported
+// as cancelled and resumable; the next run submits it again, continuing from its checkpoint.
+TEST_F(SlurmCluster, JobCancelledFromOutsideIsResubmittedFromItsCheckpoint) {
+  auto w = workspace("slurm-scancel");
+  create_test(w.db, spec(w, "outside"));
+  // a solver that checkpoints when stopped: the fake one, slower, with a checkpoint file on SIGTERM
+  const auto slow = w.dir / "bin" / "slow-flow";
+  write_file_atomic(slow,
+                    "#!/bin/sh\ntrap 'touch \"$3/checkpoint.bin\"; exit 130' TERM\nmkdir -p \"$3\"\n"
+                    "case \" $* \" in *' --restart '*) ;; *) sleep 6 & wait $! ;; esac\n"
+                    "exec '" +
+                        w.solver.string() + "' \"$@\"\n");
+  std::filesystem::permissions(slow, std::filesystem::perms::owner_all);
+  std::thread outsider([&] {
+    for (int i = 0; i < 200; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      try {
+        const auto t = load_test(w.db, "outside");
+        const auto h = parse_slurm_handle(t.runs[0].job);
+        if (h &&
+            std::filesystem::exists(std::filesystem::path(t.record.folder) / "runs" / t.runs[0].label / "solver.log")) {
+          sh("scancel " + std::to_string(*h));
+          return;
+        }
+      } catch (const Error&) {
+      }
+    }
+  });
+  BatchExecutor ex({.program = slow}, slurm_options());
+  const auto first = run_test(w.db, "outside", options(&ex));
+  outsider.join();
+  EXPECT_GE(first.summary.interrupted, 1);
+  const auto after = load_test(w.db, "outside");
+  EXPECT_EQ(after.runs[0].status, RunStatus::pending);
+  EXPECT_NE(after.runs[0].reason.find("interrupted"), std::string::npos) << after.runs[0].reason;
+  BatchExecutor again({.program = slow}, slurm_options());
+  EXPECT_EQ(run_test(w.db, "outside", options(&again)).summary.succeeded + first.summary.succeeded, 2);
+  const auto log = slurp(std::filesystem::path(after.record.folder) / "runs" / after.runs[0].label / "solver.log");
+  EXPECT_NE(log.find("--restart"), std::string::npos) << log;
+  EXPECT_EQ(load_results(w.db, "outside").results.size(), 2u);
 }

@@ -29,11 +29,11 @@ Workspace workspace(const std::string& name) {
   w.solver = aero_test::write_fake_solver(w.dir / "bin", 1.1);
   return w;
 }
-TestSpec spec(const Workspace& w, const std::string& name) {
+TestSpec spec(const Workspace& w, const std::string& name, const std::string& alpha = "80:100:20") {
   TestSpec s;
   s.name = name;
   s.manikin = w.config.string();
-  s.alpha = "80:100:20";
+  s.alpha = alpha;
   s.beta = "0";
   s.airspeed_m_s = 40;
   s.reynolds = 1e5;
@@ -47,8 +47,8 @@ RunOptions options(Executor* ex) {
   return o;
 }
 // The local run of the same test, for comparison.
-TestResults local_results(const Workspace& w, const std::string& name) {
-  create_test(w.db, spec(w, name));
+TestResults local_results(const Workspace& w, const std::string& name, const std::string& alpha = "80:100:20") {
+  create_test(w.db, spec(w, name, alpha));
   RunOptions o;
   o.solver.program = w.solver;
   o.runner.poll_s = 0.02;
@@ -56,9 +56,9 @@ TestResults local_results(const Workspace& w, const std::string& name) {
   return load_results(w.db, name);
 }
 void expect_same_coefficients(const TestResults& a, const TestResults& b) {
-  ASSERT_EQ(a.results.size(), 2u);
-  ASSERT_EQ(b.results.size(), 2u);
-  for (std::size_t k = 0; k < 2; ++k)
+  ASSERT_EQ(a.results.size(), a.runs.size());
+  ASSERT_EQ(b.results.size(), a.runs.size());
+  for (std::size_t k = 0; k < a.runs.size(); ++k)
     for (std::size_t c = 0; c < 9; ++c)
       EXPECT_EQ(a.results.at(a.runs[k].id).mean[c], b.results.at(b.runs[k].id).mean[c]) << a.runs[k].label << c;
 }
@@ -75,7 +75,7 @@ std::filesystem::path sleepy(const Workspace& w, int seconds) {
 
 TEST_F(SshHost, RunsATestOnTheHostAsLocally) {
   auto w = workspace("ssh-run");
-  create_test(w.db, spec(w, "remote"));
+  create_test(w.db, spec(w, "remote", "80:110:10"));
   BatchOptions o;
   o.host = "fasttest";
   o.scheduler = false;
@@ -84,7 +84,7 @@ TEST_F(SshHost, RunsATestOnTheHostAsLocally) {
   o.poll_s = 0.2;
   BatchExecutor ex({}, o);
   EXPECT_EQ(ex.name(), "ssh");
-  EXPECT_EQ(run_test(w.db, "remote", options(&ex)).summary.succeeded, 2);
+  EXPECT_EQ(run_test(w.db, "remote", options(&ex)).summary.succeeded, 4);
   const auto a = load_results(w.db, "remote");
   for (const auto& r : a.runs) {
     const auto h = parse_batch_handle(r.job);
@@ -96,7 +96,7 @@ TEST_F(SshHost, RunsATestOnTheHostAsLocally) {
     EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(a.test.folder) / "runs" / r.label / "output" /
                                         "forces.csv"));  // and came back
   }
-  expect_same_coefficients(a, local_results(w, "here"));
+  expect_same_coefficients(a, local_results(w, "here", "80:110:10"));
 }
 
 // Detached processes on the host: cancelled (SIGTERM to the process group: the solver stops as an
@@ -136,20 +136,37 @@ TEST_F(SshHost, DetachedCancelledAndResumed) {
   expect_same_coefficients(load_results(w.db, "remote"), local_results(w, "here"));
 }
 
-// A host that cannot be reached: the run fails with ssh's own message, nothing hangs.
-TEST_F(SshHost, UnreachableHostIsAFailedRunWithSshsMessage) {
-  auto w = workspace("ssh-unreachable");
-  create_test(w.db, spec(w, "nowhere"));
+// Before anything starts: a host that cannot be reached, a solver that is not there, a folder that
+// cannot be written — one-line errors naming the cause, the database unchanged.
+TEST_F(SshHost, UnreachableHostMissingSolverUnwritableFolderChangeNothing) {
+  auto w = workspace("ssh-preflight");
+  create_test(w.db, spec(w, "t"));
+  auto refused = [&](BatchOptions o, const std::string& fragment) {
+    o.scheduler = false;
+    BatchExecutor ex({}, o);
+    try {
+      run_test(w.db, "t", options(&ex));
+      ADD_FAILURE() << "not refused: " << fragment;
+    } catch (const RuntimeError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find(fragment), std::string::npos) << m;
+      EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    }
+    for (const auto& run : load_test(w.db, "t").runs) {
+      EXPECT_EQ(run.status, RunStatus::pending);
+      EXPECT_EQ(run.attempts, 0);
+      EXPECT_EQ(run.job, "");
+    }
+  };
   BatchOptions o;
   o.host = "no-such-host.invalid";
-  o.scheduler = false;
-  BatchExecutor ex({}, o);
-  const auto r = run_test(w.db, "nowhere", options(&ex));
-  EXPECT_EQ(r.summary.failed, 2);
-  for (const auto& run : load_test(w.db, "nowhere").runs) {
-    EXPECT_EQ(run.status, RunStatus::failed);
-    EXPECT_NE(run.reason.find("no-such-host.invalid"), std::string::npos) << run.reason;
-  }
+  refused(o, "cannot reach no-such-host.invalid");
+  o.host = "fasttest";
+  o.remote_program = "/nonexistent/fast-flow";
+  refused(o, "the solver /nonexistent/fast-flow is not on fasttest");
+  o.remote_program = w.solver.string();
+  o.remote_dir = "/proc/fast-runs";
+  refused(o, "cannot write into /proc/fast-runs on fasttest");
 }
 
 TEST_F(SshSlurmHost, RunsATestThroughTheHostsSlurm) {
