@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "core/atomic_file.hpp"
+#include "core/config.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
 
@@ -153,6 +154,29 @@ std::string remote_folder(const BatchOptions& o, const Job& job) {
 }
 
 }  // namespace
+
+RunDefaults read_run_defaults(const std::filesystem::path& file) {
+  RunDefaults d;
+  if (!std::filesystem::exists(file)) return d;
+  const Config cfg = Config::from_file(file);
+  const Section run = cfg.root().section("run");
+  d.backend = run.text("backend", {.def = d.backend, .choices = {"local", "slurm", "ssh", "ssh+slurm"}});
+  d.jobs = static_cast<int>(run.integer("jobs", {.def = d.jobs, .min = 1}));
+  d.threads = static_cast<int>(run.integer("threads", {.def = d.threads, .min = 1}));
+  BatchOptions& b = d.batch;
+  b.partition = run.text("partition", {.def = b.partition});
+  b.account = run.text("account", {.def = b.account});
+  b.time_limit = run.text("time", {.def = b.time_limit});
+  b.ranks = static_cast<int>(run.integer("ranks", {.def = b.ranks, .min = 1}));
+  b.max_jobs = static_cast<int>(run.integer("max_jobs", {.def = b.max_jobs, .min = 1}));
+  if (run.has("sbatch_args")) b.sbatch_args = run.texts("sbatch_args");
+  b.grace_s = static_cast<int>(run.integer("grace_s", {.def = b.grace_s, .min = 1}));
+  b.host = run.text("host", {.def = b.host});
+  b.remote_dir = run.text("remote_dir", {.def = b.remote_dir});
+  b.remote_program = run.text("remote_fast", {.def = b.remote_program});
+  cfg.finish();
+  return d;
+}
 
 std::string batch_backend_name(const BatchOptions& o) {
   if (o.host.empty()) return "slurm";

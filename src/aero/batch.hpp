@@ -58,6 +58,24 @@ struct BatchOptions {
   std::string remote_program;            // the solver on the host (default: fast-flow from its PATH)
 };
 
+// Defaults of `fast aero test run` from the workspace configuration, fast.toml beside the database;
+// the command line overrides each. Every key optional (an absent file: the built-in defaults):
+//   [run]
+//   backend = "slurm"          # local | slurm | ssh | ssh+slurm
+//   jobs = 1                   # concurrent runs of the local back end
+//   threads = 8                # solver threads per run (per rank)
+//   partition = "compute"      account = "proj42"      time = "04:00:00"     ranks = 1
+//   max_jobs = 16              sbatch_args = ["--qos=long"]                 grace_s = 120
+//   host = "hpc-login"         remote_dir = "/scratch/jdoe/fast-runs"      remote_fast = "fast-flow"
+// InputError (file, line, key) for an unknown key or a bad value.
+struct RunDefaults {
+  std::string backend = "local";
+  int jobs = 1;
+  int threads = 1;
+  BatchOptions batch;
+};
+RunDefaults read_run_defaults(const std::filesystem::path& workspace_file);
+
 // "slurm", "ssh" or "ssh+slurm" for these options.
 std::string batch_backend_name(const BatchOptions& o);
 

@@ -316,3 +316,33 @@ TEST_F(SlurmCluster, JobCancelledFromOutsideIsResubmittedFromItsCheckpoint) {
   EXPECT_NE(log.find("--restart"), std::string::npos) << log;
   EXPECT_EQ(load_results(w.db, "outside").results.size(), 2u);
 }
+
+// The workspace configuration's [run] defaults: read, checked strictly (an unknown key names the
+// file and line), absent file → built-in defaults.
+TEST(RunDefaults, ReadFromTheWorkspaceConfiguration) {
+  const auto dir = aero_test::scratch("run-defaults");
+  EXPECT_EQ(read_run_defaults(dir / "fast.toml").backend, "local");
+  write_file_atomic(
+      dir / "fast.toml",
+      "[run]\nbackend = \"ssh+slurm\"\nthreads = 8\npartition = \"compute\"\ntime = \"04:00:00\"\n"
+      "sbatch_args = [\"--qos=long\", \"--mem=16G\"]\nhost = \"hpc-login\"\nremote_dir = \"/scratch/x\"\n");
+  const auto d = read_run_defaults(dir / "fast.toml");
+  EXPECT_EQ(d.backend, "ssh+slurm");
+  EXPECT_EQ(d.threads, 8);
+  EXPECT_EQ(d.batch.partition, "compute");
+  EXPECT_EQ(d.batch.time_limit, "04:00:00");
+  EXPECT_EQ(d.batch.sbatch_args, (std::vector<std::string>{"--qos=long", "--mem=16G"}));
+  EXPECT_EQ(d.batch.host, "hpc-login");
+  EXPECT_EQ(d.batch.remote_dir, "/scratch/x");
+  write_file_atomic(dir / "fast.toml", "[run]\nbackend = \"slurm\"\npartiton = \"x\"\n");
+  try {
+    read_run_defaults(dir / "fast.toml");
+    ADD_FAILURE() << "unknown key accepted";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("fast.toml"), std::string::npos) << m;
+    EXPECT_NE(m.find("partiton"), std::string::npos) << m;
+  }
+  write_file_atomic(dir / "fast.toml", "[run]\nbackend = \"pbs\"\n");
+  EXPECT_THROW(read_run_defaults(dir / "fast.toml"), InputError);
+}

@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "../aero/shapes.hpp"
@@ -28,9 +29,11 @@ TEST_F(SlurmCluster, CliDetachStatusWaitCancel) {
   auto r =
       run(dir, "aero test create t --manikin config/configuration.toml --alpha 80,100 --beta 0 --speed 40 --re 1e5");
   ASSERT_EQ(r.code, 0) << r.err;
-  // submit and return at once: the runs are Slurm jobs, recorded by id
+  // submit and return at once: the runs are Slurm jobs, recorded by id; the back end from the
+  // workspace configuration beside the database
+  std::ofstream(dir / "fast.toml") << "[run]\nbackend = \"slurm\"\nmax_jobs = 4\n";
   ::setenv("FAKE_SLEEP", "1", 1);
-  r = run(dir, "aero test run t --backend slurm --detach --solver " + solver.string());
+  r = run(dir, "aero test run t --detach --solver " + solver.string());
   ::unsetenv("FAKE_SLEEP");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("2 batch job(s) submitted"), std::string::npos) << r.out;
@@ -38,7 +41,7 @@ TEST_F(SlurmCluster, CliDetachStatusWaitCancel) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("slurm:"), std::string::npos) << r.out;
   // a local run does not start what Slurm holds
-  r = run(dir, "aero test run t --solver " + solver.string());
+  r = run(dir, "aero test run t --backend local --solver " + solver.string());
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.err.find("fast aero test cancel t"), std::string::npos) << r.err;
   // wait: both jobs end and are imported; status then shows them done
@@ -67,6 +70,12 @@ TEST_F(SlurmCluster, CliDetachStatusWaitCancel) {
   // bad options: one line, exit 2
   r = run(dir, "aero test run u --backend pbs");
   EXPECT_EQ(r.code, 2) << r.err;
+  std::ofstream(dir / "fast.toml") << "[run]\nbackend = \"slurm\"\nmax_job = 4\n";  // misspelt
+  r = run(dir, "aero test run u --solver " + solver.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("fast.toml"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("max_job"), std::string::npos) << r.err;
+  fs::remove(dir / "fast.toml");
   r = run(dir, "aero test run u --detach --solver " + solver.string());
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("--detach needs a batch back end"), std::string::npos) << r.err;

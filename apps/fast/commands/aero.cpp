@@ -74,6 +74,26 @@ std::unique_ptr<Executor> make_executor(const std::string& backend, const RunOpt
   return std::make_unique<BatchExecutor>(run.solver, batch);
 }
 
+// The options not given on the command line from the workspace's fast.toml [run] (beside the database).
+void apply_workspace_defaults(const CLI::App* c, const std::filesystem::path& db, std::string& backend, RunOptions& run,
+                              BatchOptions& batch) {
+  const RunDefaults d = read_run_defaults(std::filesystem::absolute(db).parent_path() / "fast.toml");
+  const auto unset = [&](const char* option) { return c->count(option) == 0; };
+  if (unset("--backend")) backend = d.backend;
+  if (unset("--jobs")) run.jobs = d.jobs;
+  if (unset("--threads")) run.threads = d.threads;
+  if (unset("--partition")) batch.partition = d.batch.partition;
+  if (unset("--account")) batch.account = d.batch.account;
+  if (unset("--time")) batch.time_limit = d.batch.time_limit;
+  if (unset("--ranks")) batch.ranks = d.batch.ranks;
+  if (unset("--max-jobs")) batch.max_jobs = d.batch.max_jobs;
+  if (unset("--sbatch-arg")) batch.sbatch_args = d.batch.sbatch_args;
+  if (unset("--host")) batch.host = d.batch.host;
+  if (unset("--remote-dir")) batch.remote_dir = d.batch.remote_dir;
+  if (unset("--remote-fast")) batch.remote_program = d.batch.remote_program;
+  batch.grace_s = d.batch.grace_s;
+}
+
 // The batch back end holding a test's running runs (from their stored handles), for status, wait
 // and cancel; nullopt when no run is a batch job.
 std::optional<BatchOptions> backend_of(const std::filesystem::path& db, const std::string& name) {
@@ -240,8 +260,11 @@ void setup(CLI::App& root) {
     c->add_flag("--detach", slurm->detach, "Slurm: submit every run and return; `status`/`wait` pick them up");
     c->callback([=] {
       RunOptions opt = *o;
+      BatchOptions batch = *slurm;
+      std::string chosen = *backend;
+      apply_workspace_defaults(c, fast::cli::global_options().db, chosen, opt, batch);
       opt.solver.program = solver->empty() ? default_solver() : std::filesystem::path(*solver);
-      std::unique_ptr<Executor> ex = make_executor(*backend, opt, *slurm);
+      std::unique_ptr<Executor> ex = make_executor(chosen, opt, batch);
       opt.executor = ex.get();
       finish_run(*name, run_test(fast::cli::global_options().db, *name, opt), slurm->detach);
     });
