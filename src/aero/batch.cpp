@@ -123,7 +123,7 @@ std::optional<std::pair<std::string, std::string>> scontrol_state(const std::str
 const std::vector<std::string> kGoing = {"PENDING",     "RUNNING",     "REQUEUED",   "REQUEUE_HOLD",
                                          "REQUEUE_FED", "CONFIGURING", "COMPLETING", "SUSPENDED",
                                          "RESIZING",    "SIGNALING",   "STAGE_OUT",  "RESV_DEL_HOLD"};
-const std::vector<std::string> kResumable = {"CANCELLED", "TIMEOUT", "PREEMPTED", "DEADLINE"};
+const std::vector<std::string> kResumable = {"CANCELLED", "TIMEOUT", "PREEMPTED", "DEADLINE", "NODE_FAIL", "BOOT_FAIL"};
 
 bool in(const std::vector<std::string>& v, const std::string& s) {
   return std::find(v.begin(), v.end(), s) != v.end();

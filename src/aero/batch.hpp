@@ -22,8 +22,8 @@
 // Job states, polled every poll_s:
 //   marker present       → ended: exit 0 succeeded; 130 or 143 interrupted (resumable); else failed
 //   Slurm: PENDING, RUNNING, REQUEUED, CONFIGURING, COMPLETING, SUSPENDED, ... → still going
-//          CANCELLED, TIMEOUT, PREEMPTED, DEADLINE without a marker → interrupted (resumable)
-//          FAILED, NODE_FAIL, OUT_OF_MEMORY, COMPLETED without a marker, unknown → failed
+//          CANCELLED, TIMEOUT, PREEMPTED, DEADLINE, NODE_FAIL, BOOT_FAIL without a marker → interrupted (resumable)
+//          FAILED, OUT_OF_MEMORY, COMPLETED without a marker, unknown → failed
 //   ssh:   the process alive → going; gone without a marker → failed (killed, host rebooted)
 // Handles stored with each run: "slurm:<id>", "ssh+slurm://<host>/<remote folder>#<id>",
 // "ssh://<host>/<remote folder>#<pid>". interrupt_all() detaches (the jobs go on); a later runner
