@@ -146,4 +146,18 @@ inline std::filesystem::path scratch(const std::string& name) {
   return p;
 }
 
+// A scratch workspace for a wind-tunnel test: its database path, the configuration above and the
+// fake solver with drag coefficient cd0.
+struct Workspace {
+  std::filesystem::path dir, db, config, solver;
+};
+inline Workspace workspace(const std::string& name, double cd0) {
+  Workspace w;
+  w.dir = scratch(name);
+  w.db = w.dir / "fast.db";
+  w.config = write_configuration(w.dir / "config");
+  w.solver = write_fake_solver(w.dir / "bin", cd0);
+  return w;
+}
+
 }  // namespace aero_test

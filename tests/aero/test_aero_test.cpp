@@ -26,16 +26,9 @@ namespace {
 constexpr double deg = std::numbers::pi / 180;
 constexpr double CD0 = 1.1;  // the fake solver's drag coefficient
 
-struct Workspace {
-  std::filesystem::path dir, db, config, solver;
-};
+using aero_test::Workspace;
 Workspace workspace(const std::string& name) {
-  Workspace w;
-  w.dir = aero_test::scratch(name);
-  w.db = w.dir / "fast.db";
-  w.config = aero_test::write_configuration(w.dir / "config");
-  w.solver = aero_test::write_fake_solver(w.dir / "bin", CD0);
-  return w;
+  return aero_test::workspace(name, CD0);
 }
 TestSpec spec(const Workspace& w, const std::string& name) {
   TestSpec s;

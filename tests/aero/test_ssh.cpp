@@ -18,16 +18,9 @@ using namespace fast::aero;
 
 namespace {
 
-struct Workspace {
-  std::filesystem::path dir, db, config, solver;
-};
+using aero_test::Workspace;
 Workspace workspace(const std::string& name) {
-  Workspace w;
-  w.dir = aero_test::scratch(name);
-  w.db = w.dir / "fast.db";
-  w.config = aero_test::write_configuration(w.dir / "config");
-  w.solver = aero_test::write_fake_solver(w.dir / "bin", 1.1);
-  return w;
+  return aero_test::workspace(name, 1.1);
 }
 TestSpec spec(const Workspace& w, const std::string& name, const std::string& alpha = "80:100:20") {
   TestSpec s;
