@@ -23,7 +23,7 @@ include(cmake/FastTargets.cmake)
 include(cmake/FastVersion.cmake)
 
 # Libraries, in dependency order (each may only use those above it; see docs/architecture.md).
-foreach(module core mesh dynamics manikin flow aero report)
+foreach(module core mesh dynamics manikin flow aero report gui)
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
     add_subdirectory(src/${module})
   endif()

@@ -17,12 +17,15 @@ packages=(
   libcgal-dev libgmp-dev libmpfr-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
+  libcpp-httplib-dev nodejs chromium
 )
 
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# npm: Debian's package, unless the installed nodejs brings its own (NodeSource's does)
+command -v npm >/dev/null || missing+=(npm)
 if ((${#missing[@]})); then
   echo "setup: installing ${missing[*]}"
   as_root=()
@@ -33,6 +36,12 @@ if ((${#missing[@]})); then
   export DEBIAN_FRONTEND=noninteractive
   "${as_root[@]}" apt-get update -qq
   "${as_root[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+# The front end of `fast gui`: three.js (and playwright-core for its browser test) from gui/package-lock.json.
+if [ ! -d gui/node_modules/three ] || [ gui/package-lock.json -nt gui/node_modules/.package-lock.json ]; then
+  echo "setup: npm ci in gui/"
+  (cd gui && npm ci --no-audit --no-fund --loglevel=error) || echo "setup: warning: npm ci failed in gui/: \`fast gui\` will not draw and its browser test skips" >&2
 fi
 
 build_dir=${FAST_BUILD_DIR:-build}

@@ -62,6 +62,10 @@ bool exists(db::Database& db, const std::string& name) {
 
 }  // namespace
 
+bool manikin_exists(db::Database& db, const std::string& name) {
+  return exists(db, name);
+}
+
 void save_manikin(db::Database& db, const ManikinSpec& spec, bool replace) {
   check_manikin_name(spec.name);
   const std::string json = spec_to_json(spec).dump();
@@ -149,6 +153,14 @@ void copy_manikin(db::Database& db, const std::string& from, const std::string& 
     ManikinSpec s = load_spec(db, from);
     s.name = to;
     save_manikin(db, s, false);
+  });
+}
+
+void rename_manikin(db::Database& db, const std::string& from, const std::string& to) {
+  check_manikin_name(to);
+  db.transaction([&] {
+    copy_manikin(db, from, to);
+    delete_manikin(db, from);
   });
 }
 

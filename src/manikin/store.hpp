@@ -41,6 +41,9 @@ ManikinSpec load_spec(db::Database& db, const std::string& name);
 ManikinModel load_manikin(db::Database& db, const std::string& name);
 std::vector<ManikinRow> list_manikins(db::Database& db);
 void copy_manikin(db::Database& db, const std::string& from, const std::string& to);
+// Rename in one transaction (copy, then delete the old row); InputError when `from` is absent or `to` exists.
+void rename_manikin(db::Database& db, const std::string& from, const std::string& to);
+bool manikin_exists(db::Database& db, const std::string& name);
 void delete_manikin(db::Database& db, const std::string& name);
 
 }  // namespace fast::manikin
