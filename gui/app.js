@@ -1,0 +1,358 @@
+// Front end of `fast gui`: panels that send inputs to the server's JSON API and draw what comes back.
+// The server owns every number (shape, pose, IK, mass properties); this file only displays them.
+// Frames: the manikin frame of the library (metres; x forward, y left, z up) is the scene's frame.
+
+import * as THREE from "three";
+import { OrbitControls } from "three/addons/controls/OrbitControls.js";
+
+const token = new URLSearchParams(location.search).get("token") || "";
+const $ = (id) => document.getElementById(id);
+let info = null;     // GET /api/info
+let current = null;  // state of the working manikin (api.hpp: Api::state)
+let pending = 0;     // requests in flight (the browser test waits for 0)
+
+// ---- server calls -------------------------------------------------------------------------------
+
+async function api(method, path, body) {
+  pending++;
+  document.body.dataset.busy = "1";
+  try {
+    const res = await fetch(path, {
+      method,
+      headers: { "X-Fast-Token": token, ...(body === undefined ? {} : { "Content-Type": "application/json" }) },
+      body: body === undefined ? undefined : JSON.stringify(body),
+    });
+    if (!res.ok) {
+      let msg = `${res.status} ${res.statusText}`;
+      try { msg = (await res.json()).error || msg; } catch (_) { /* not JSON */ }
+      throw new Error(msg);
+    }
+    return path.includes("format=bin") ? await res.arrayBuffer() : await res.json();
+  } finally {
+    if (--pending === 0) document.body.dataset.busy = "0";
+  }
+}
+
+// Show a server error next to the field that caused it (key = data-for), or clear it.
+function fieldError(key, err) {
+  const el = document.querySelector(`.err[data-for="${key}"]`);
+  if (el) el.textContent = err ? err.message || String(err) : "";
+  if (err) $("status").textContent = "error: " + (err.message || err);
+}
+
+// Run an edit after those before it (in the order the user made them); its error goes next to
+// `key`, a new state redraws everything.
+let queue = Promise.resolve();
+function edit(key, work) {
+  queue = queue.then(() => runEdit(key, work));
+  return queue;
+}
+async function runEdit(key, work) {
+  fieldError(key, null);
+  try {
+    const s = await work();
+    if (s && s.id) await setState(s);
+    $("status").textContent = "ready";
+  } catch (e) {
+    fieldError(key, e);
+    if (current) showState(current, true);  // the fields go back to the server's values
+  }
+}
+
+// ---- the 3-D view -------------------------------------------------------------------------------
+
+const view = $("view");
+const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+renderer.setPixelRatio(window.devicePixelRatio);
+renderer.setClearColor(0xeef1f5);
+view.appendChild(renderer.domElement);
+const scene = new THREE.Scene();
+const camera = new THREE.PerspectiveCamera(35, 1, 0.01, 100);
+camera.up.set(0, 0, 1);
+camera.position.set(5, -2, 1.2);
+const controls = new OrbitControls(camera, renderer.domElement);
+controls.target.set(0, 0, 0.9);
+scene.add(new THREE.HemisphereLight(0xffffff, 0x667788, 2.0));
+const sun = new THREE.DirectionalLight(0xffffff, 1.5);
+sun.position.set(3, -2, 5);
+scene.add(sun);
+const grid = new THREE.GridHelper(4, 20, 0x99a, 0xccd);
+grid.rotation.x = Math.PI / 2;  // the floor is the manikin frame's x-y plane
+scene.add(grid);
+const cgMarker = new THREE.Mesh(new THREE.SphereGeometry(0.03, 20, 12),
+  new THREE.MeshBasicMaterial({ color: 0xd01010, depthTest: false }));
+cgMarker.renderOrder = 10;
+scene.add(cgMarker);
+
+let body = null;  // THREE.Mesh of the manikin
+let meshTags = null, vertexTag = null, tagNames = [];
+let hovered = -1;
+
+// A distinct colour per tag: segments warm/neutral, items blue, joint fillers grey.
+function tagColour(name, i) {
+  if (name.startsWith("joint_")) return new THREE.Color(0xb0a89e);
+  if (!info || !info.segments.includes(name)) return new THREE.Color(0x3a6fd8);
+  return new THREE.Color().setHSL((0.05 + 0.09 * (i % 7)) % 1, 0.45, 0.62);
+}
+
+function paint() {
+  const col = body.geometry.attributes.color;
+  for (let v = 0; v < vertexTag.length; v++) {
+    const t = vertexTag[v];
+    const c = t === hovered ? new THREE.Color(0xffd400) : tagColour(tagNames[t], t);
+    col.setXYZ(v, c.r, c.g, c.b);
+  }
+  col.needsUpdate = true;
+}
+
+// The binary mesh (api.hpp: mesh_binary) into a coloured BufferGeometry.
+function buildMesh(buf) {
+  const head = new DataView(buf);
+  const hlen = head.getUint32(8, true);
+  const header = JSON.parse(new TextDecoder().decode(new Uint8Array(buf, 12, hlen)));
+  let off = Math.ceil((12 + hlen) / 4) * 4;
+  const nv = header.vertices, nt = header.triangles;
+  const positions = new Float32Array(buf, off, 3 * nv); off += 12 * nv;
+  const indices = new Uint32Array(buf, off, 3 * nt); off += 12 * nt;
+  meshTags = new Uint32Array(buf, off, nt);
+  tagNames = header.tag_names;
+  vertexTag = new Uint32Array(nv);
+  for (let t = 0; t < nt; t++) for (let k = 0; k < 3; k++) vertexTag[indices[3 * t + k]] = meshTags[t];
+  const g = new THREE.BufferGeometry();
+  g.setAttribute("position", new THREE.BufferAttribute(positions, 3));
+  g.setAttribute("color", new THREE.BufferAttribute(new Float32Array(3 * nv), 3));
+  g.setIndex(new THREE.BufferAttribute(indices, 1));
+  g.computeVertexNormals();
+  g.computeBoundingBox();
+  if (body) { scene.remove(body); body.geometry.dispose(); }
+  body = new THREE.Mesh(g, new THREE.MeshStandardMaterial({ vertexColors: true, roughness: 0.8 }));
+  scene.add(body);
+  hovered = -1;
+  paint();
+}
+
+function resize() {
+  const w = view.clientWidth, h = view.clientHeight;
+  renderer.setSize(w, h);
+  camera.aspect = w / Math.max(h, 1);
+  camera.updateProjectionMatrix();
+}
+window.addEventListener("resize", resize);
+
+// Front (from +x), side (from −y: x forward to the right), top (from +z).
+function setView(which) {
+  const box = body ? body.geometry.boundingBox : new THREE.Box3(new THREE.Vector3(-0.3, -0.3, 0), new THREE.Vector3(0.3, 0.3, 1.8));
+  const c = box.getCenter(new THREE.Vector3());
+  const d = 2.4 * Math.max(box.max.z - box.min.z, box.max.x - box.min.x, 0.5) / (2 * Math.tan((camera.fov * Math.PI) / 360));
+  const dir = { front: [1, 0, 0], side: [0, -1, 0], top: [-1e-3, 0, 1] }[which];
+  camera.position.set(c.x + d * dir[0] * 0.5, c.y + d * dir[1] * 0.5, c.z + d * dir[2] * 0.5);
+  controls.target.copy(c);
+  controls.update();
+}
+document.querySelectorAll("[data-view]").forEach((b) => b.addEventListener("click", () => setView(b.dataset.view)));
+
+const raycaster = new THREE.Raycaster();
+renderer.domElement.addEventListener("pointermove", (ev) => {
+  if (!body) return;
+  const r = renderer.domElement.getBoundingClientRect();
+  const p = new THREE.Vector2(((ev.clientX - r.left) / r.width) * 2 - 1, -((ev.clientY - r.top) / r.height) * 2 + 1);
+  raycaster.setFromCamera(p, camera);
+  const hit = raycaster.intersectObject(body)[0];
+  const t = hit ? meshTags[hit.faceIndex] : -1;
+  if (t !== hovered) {
+    hovered = t;
+    $("hover").textContent = t >= 0 ? tagNames[t] : "";
+    paint();
+  }
+});
+
+function animate() {
+  requestAnimationFrame(animate);
+  renderer.render(scene, camera);
+}
+
+// ---- panels -------------------------------------------------------------------------------------
+
+const fmt = (x, n = 4) => Number(x).toFixed(n);
+
+// A field takes the server's value unless the user is typing in it (`force`: after a refused edit).
+let forceFields = false;
+function setField(el, v) {
+  if (forceFields || el !== document.activeElement) el.value = v;
+}
+
+function showState(s, force = false) {
+  forceFields = force;
+  const sp = s.spec;
+  setField($("sex"), sp.sex);
+  setField($("stature"), sp.stature_m.toFixed(3));
+  setField($("stature-num"), sp.stature_m.toFixed(3));
+  setField($("mass"), sp.mass_kg.toFixed(1));
+  setField($("mass-num"), sp.mass_kg.toFixed(1));
+  setField($("pose"), sp.pose);
+  for (const el of document.querySelectorAll("#joints input[data-key]")) setField(el, s.angles_deg[el.dataset.key] ?? 0);
+  const m = s.mass;
+  $("m-mass").textContent = fmt(m.mass_kg, 3);
+  $("m-cg").textContent = m.cg_m.map((x) => fmt(x)).join(", ");
+  $("m-principal").textContent = m.principal_moments_kg_m2.map((x) => fmt(x, 3)).join(", ");
+  $("m-inertia").innerHTML = m.inertia_kg_m2.map((r) => `<tr>${r.map((x) => `<td>${fmt(x)}</td>`).join("")}</tr>`).join("");
+  $("warnings").innerHTML = "";
+  for (const w of m.warnings) $("warnings").appendChild(Object.assign(document.createElement("li"), { textContent: w }));
+  cgMarker.position.set(...m.cg_m);
+  $("attached").innerHTML = "";
+  for (const name of s.equipment) {
+    const li = document.createElement("li");
+    li.textContent = name + " ";
+    const b = Object.assign(document.createElement("button"), { textContent: "remove" });
+    b.dataset.item = name;
+    b.addEventListener("click", () => edit("item", () => api("DELETE", `/api/manikins/${current.id}/equipment/${encodeURIComponent(name)}`)));
+    li.appendChild(b);
+    $("attached").appendChild(li);
+  }
+  if (s.name && !$("save-name").value) $("save-name").value = s.name;
+  updateExportLink();
+  forceFields = false;
+}
+
+async function setState(s) {
+  const first = !body;
+  current = s;
+  sessionStorage.setItem("fast-gui-id", s.id);
+  showState(s);
+  buildMesh(await api("GET", `/api/manikins/${s.id}/mesh?format=bin`));
+  if (first) setView("front");
+}
+
+function updateExportLink() {
+  if (!current) return;
+  const q = new URLSearchParams({ format: $("export-format").value, frame: $("export-frame").value,
+    surface: $("export-surface").value, token });
+  $("export").href = `/api/manikins/${current.id}/export?${q}`;
+}
+["export-format", "export-frame", "export-surface"].forEach((id) => $(id).addEventListener("change", updateExportLink));
+
+function bodyEdit(key, payload) {
+  edit(key, () => api("PUT", `/api/manikins/${current.id}/body`, payload));
+}
+$("sex").addEventListener("change", () => bodyEdit("sex", { sex: $("sex").value }));
+for (const [slider, num, key, field] of [["stature", "stature-num", "stature", "stature_m"], ["mass", "mass-num", "mass", "mass_kg"]]) {
+  $(slider).addEventListener("input", () => { $(num).value = $(slider).value; });
+  $(slider).addEventListener("change", () => bodyEdit(key, { [field]: Number($(slider).value) }));
+  $(num).addEventListener("change", () => bodyEdit(key, { [field]: Number($(num).value) }));
+}
+$("new").addEventListener("click", () => edit("stature", async () => {
+  const s = await api("POST", "/api/manikins", { stature_m: Number($("stature-num").value), mass_kg: Number($("mass-num").value), sex: $("sex").value });
+  if (current) api("DELETE", `/api/manikins/${current.id}`).catch(() => {});
+  $("save-name").value = "";
+  return s;
+}));
+
+function buildPanels() {
+  for (const p of [5, 50, 95]) {
+    const b = Object.assign(document.createElement("button"), { textContent: `P${p}` });
+    b.dataset.preset = p;
+    b.title = `${p}th percentile stature and mass of the survey, for the selected sex`;
+    b.addEventListener("click", () => bodyEdit("preset", { preset: p, sex: $("sex").value }));
+    $("presets").appendChild(b);
+  }
+  for (const name of info.poses) $("pose").appendChild(new Option(name, name));
+  $("pose").addEventListener("change", () => edit("pose", () => api("PUT", `/api/manikins/${current.id}/pose`, { pose: $("pose").value })));
+  for (const e of info.effectors) $("effector").appendChild(new Option(e, e));
+  $("reach").addEventListener("click", () => edit("reach", async () => {
+    const s = await api("POST", `/api/manikins/${current.id}/reach`,
+      { effector: $("effector").value, target_m: ["tx", "ty", "tz"].map((k) => Number($(k).value)) });
+    $("residual").textContent = s.ik.residual_m.toExponential(2);
+    return s;
+  }));
+  for (const j of info.joints) {
+    const d = document.createElement("details");
+    d.dataset.joint = j.name;
+    d.appendChild(Object.assign(document.createElement("summary"), { textContent: j.name }));
+    for (const dof of j.dofs) {
+      const key = `${j.name}.${dof.name}`;
+      const row = document.createElement("div");
+      row.className = "row";
+      const slider = Object.assign(document.createElement("input"), { type: "range", min: dof.min_deg, max: dof.max_deg, step: 1 });
+      const num = Object.assign(document.createElement("input"), { type: "number", step: 1 });
+      slider.dataset.key = num.dataset.key = key;
+      const err = Object.assign(document.createElement("span"), { className: "err" });
+      err.dataset.for = key;
+      row.append(Object.assign(document.createElement("label"), { textContent: `${dof.name.replace(/_deg$/, "")} [${dof.min_deg}, ${dof.max_deg}]` }),
+        slider, num, Object.assign(document.createElement("span"), { className: "unit", textContent: "deg" }), err);
+      slider.addEventListener("input", () => { num.value = slider.value; });
+      const send = (v) => edit(key, () => api("PUT", `/api/manikins/${current.id}/pose`, { angles_deg: { [key]: Number(v) } }));
+      slider.addEventListener("change", () => send(slider.value));
+      num.addEventListener("change", () => send(num.value));
+      d.appendChild(row);
+    }
+    $("joints").appendChild(d);
+  }
+  for (const e of info.equipment) $("item").appendChild(new Option(`${e.name} (${e.mass_kg} kg)`, e.name));
+  $("add-item").addEventListener("click", () => edit("item", () => api("POST", `/api/manikins/${current.id}/equipment`, { item: $("item").value })));
+  $("save").addEventListener("click", () => edit("save", async () => {
+    const s = await api("POST", "/api/db/save", { id: current.id, name: $("save-name").value, replace: $("replace").checked });
+    await refreshList();
+    return s;
+  }));
+}
+
+async function refreshList() {
+  const rows = await api("GET", "/api/db");
+  const ul = $("saved");
+  ul.innerHTML = "";
+  for (const r of rows) {
+    const li = document.createElement("li");
+    li.dataset.name = r.name;
+    li.append(`${r.name}: ${r.sex}, ${r.stature_m.toFixed(3)} m, ${r.mass_kg.toFixed(1)} kg, ${r.pose}, ${r.equipment_items} item(s) `);
+    const button = (label, fn) => {
+      const b = Object.assign(document.createElement("button"), { textContent: label });
+      b.dataset.action = label;
+      b.addEventListener("click", fn);
+      li.appendChild(b);
+    };
+    button("load", () => edit("db", async () => {
+      const s = await api("POST", "/api/db/load", { name: r.name });
+      if (current) api("DELETE", `/api/manikins/${current.id}`).catch(() => {});
+      $("save-name").value = r.name;
+      return s;
+    }));
+    button("rename", () => edit("db", async () => {
+      await api("POST", "/api/db/rename", { from: r.name, to: $("save-name").value });
+      await refreshList();
+    }));
+    button("delete", () => edit("db", async () => { await api("DELETE", `/api/db/${encodeURIComponent(r.name)}`); await refreshList(); }));
+    ul.appendChild(li);
+  }
+}
+
+// ---- start --------------------------------------------------------------------------------------
+
+async function start() {
+  resize();
+  animate();
+  try {
+    info = await api("GET", "/api/info");
+  } catch (e) {
+    $("status").textContent = "error: " + e.message;
+    return;
+  }
+  buildPanels();
+  await refreshList().catch((e) => fieldError("db", e));
+  // the manikin of this tab before a reload, else the survey's median man
+  const id = sessionStorage.getItem("fast-gui-id");
+  let s = null;
+  if (id) s = await api("GET", `/api/manikins/${id}`).catch(() => null);
+  if (!s) s = await api("POST", "/api/manikins", { preset: 50, sex: "male" });
+  await setState(s);
+  $("status").textContent = "ready";
+  document.body.dataset.ready = "1";
+}
+
+// For the browser test: the server state and the drawn mesh, read only.
+window.fastGui = {
+  state: () => current,
+  meshHeight: () => (body ? body.geometry.boundingBox.max.z - body.geometry.boundingBox.min.z : 0),
+  triangles: () => (meshTags ? meshTags.length : 0),
+  cgMarker: () => cgMarker.position.toArray(),
+};
+start();
