@@ -39,7 +39,8 @@ const json& object_body(const json& body) {
 std::optional<double> number(const json& body, const std::string& key, const char* unit) {
   if (!body.contains(key)) return std::nullopt;
   const json& v = body.at(key);
-  if (!v.is_number() || !std::isfinite(v.get<double>())) bad(fmt::format("{}: expected a finite number, {}", key, unit));
+  if (!v.is_number() || !std::isfinite(v.get<double>()))
+    bad(fmt::format("{}: expected a finite number, {}", key, unit));
   return v.get<double>();
 }
 
@@ -131,17 +132,16 @@ json mesh_json(const MeshArrays& a) {
 }
 
 std::string mesh_binary(const MeshArrays& a) {
-  const std::string header =
-      json{{"vertices", a.positions.size() / 3}, {"triangles", a.indices.size() / 3}, {"tag_names", a.tag_names}}
-          .dump();
+  const std::string header = json{
+      {"vertices", a.positions.size() / 3},
+      {"triangles", a.indices.size() / 3},
+      {"tag_names", a.tag_names}}.dump();
   std::string out = "FASTMESH";
   const auto h = static_cast<std::uint32_t>(header.size());
   out.append(reinterpret_cast<const char*>(&h), 4);
   out += header;
   out.append((4 - out.size() % 4) % 4, '\0');
-  auto append = [&out](const auto& v) {
-    out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(v[0]));
-  };
+  auto append = [&out](const auto& v) { out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(v[0])); };
   append(a.positions);
   append(a.indices);
   append(a.tags);
@@ -172,7 +172,8 @@ json Api::info() const {
   for (const double p : {5.0, 50.0, 95.0})
     for (const Sex s : {Sex::male, Sex::female}) {
       const Preset pr = percentile_preset(s, p);
-      presets.push_back({{"percentile", p}, {"sex", to_string(s)}, {"stature_m", pr.stature_m}, {"mass_kg", pr.mass_kg}});
+      presets.push_back(
+          {{"percentile", p}, {"sex", to_string(s)}, {"stature_m", pr.stature_m}, {"mass_kg", pr.mass_kg}});
     }
   return {{"poses", pose_names()},
           {"joints", joints},
@@ -284,12 +285,8 @@ json Api::reach(const std::string& id, const json& body) {
   ManikinSpec spec = w.spec;
   spec.angles_deg = ik.angles_deg;
   json out = commit(id, std::move(spec));
-  out["ik"] = {{"effector", effector},
-               {"target_m", vec(target)},
-               {"reached_m", vec(ik.reached)},
-               {"residual_m", ik.residual_m},
-               {"converged", ik.converged},
-               {"iterations", ik.iterations}};
+  out["ik"] = {{"effector", effector},        {"target_m", vec(target)},   {"reached_m", vec(ik.reached)},
+               {"residual_m", ik.residual_m}, {"converged", ik.converged}, {"iterations", ik.iterations}};
   return out;
 }
 

@@ -93,8 +93,8 @@ class Api {
   // The database: list, save a working manikin under a name, load one into a new working id,
   // rename, delete.
   nlohmann::json db_list();
-  nlohmann::json db_save(const nlohmann::json& body);  // {id, name, replace?}
-  nlohmann::json db_load(const nlohmann::json& body);  // {name} → state of a new working manikin
+  nlohmann::json db_save(const nlohmann::json& body);    // {id, name, replace?}
+  nlohmann::json db_load(const nlohmann::json& body);    // {name} → state of a new working manikin
   nlohmann::json db_rename(const nlohmann::json& body);  // {from, to}
   nlohmann::json db_delete(const std::string& name);
 

@@ -177,8 +177,8 @@ Server::Server(ServerOptions options) : options_(std::move(options)) {
       auto param = [&](const char* key, const char* fallback) {
         return req.has_param(key) ? req.get_param_value(key) : std::string(fallback);
       };
-      const Api::Export e =
-          impl->api.export_file(id_of(req), param("format", "stl"), param("frame", "manikin"), param("surface", "union"));
+      const Api::Export e = impl->api.export_file(id_of(req), param("format", "stl"), param("frame", "manikin"),
+                                                  param("surface", "union"));
       r.set_header("Content-Disposition", fmt::format("attachment; filename=\"{}\"", e.filename));
       r.set_content(e.bytes, e.mime);
     });

@@ -19,11 +19,11 @@ namespace fast::gui {
 
 struct ServerOptions {
   std::string host = "127.0.0.1";
-  int port = 8765;                                // 0: any free port
-  std::filesystem::path db_file = "fast.db";      // the workspace database
-  std::filesystem::path static_dir;               // the front end (index.html); empty: API only
-  std::string token;                              // empty: a random one from /dev/urandom
-  std::size_t max_body_bytes = 1u << 20;          // largest request body, bytes
+  int port = 8765;                            // 0: any free port
+  std::filesystem::path db_file = "fast.db";  // the workspace database
+  std::filesystem::path static_dir;           // the front end (index.html); empty: API only
+  std::string token;                          // empty: a random one from /dev/urandom
+  std::size_t max_body_bytes = 1u << 20;      // largest request body, bytes
 };
 
 // 32 hex digits from /dev/urandom (RuntimeError when it cannot be read).

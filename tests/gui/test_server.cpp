@@ -332,8 +332,9 @@ TEST_F(GuiServer, StaticFilesStayInsideTheFolder) {
   const auto js = client_->Get("/sub/a.js");
   EXPECT_EQ(js->status, 200);
   EXPECT_NE(js->get_header_value("Content-Type").find("text/javascript"), std::string::npos);
-  for (const std::string p : {"/../secret.txt", "/sub/../../secret.txt", "/%2e%2e/secret.txt", "/sub/%2E%2E/%2E%2E/secret.txt",
-                              "/..%2fsecret.txt", "/sub\\..\\..\\secret.txt", "/missing.html", "/sub"}) {
+  for (const std::string p :
+       {"/../secret.txt", "/sub/../../secret.txt", "/%2e%2e/secret.txt", "/sub/%2E%2E/%2E%2E/secret.txt",
+        "/..%2fsecret.txt", "/sub\\..\\..\\secret.txt", "/missing.html", "/sub"}) {
     const auto r = client_->Get(p);
     ASSERT_TRUE(r) << p;
     EXPECT_EQ(r->status, 404) << p;

@@ -29,9 +29,10 @@ void setup(CLI::App& root) {
     std::size_t max_body = 1u << 20;
   };
   auto o = std::make_shared<Opts>();
-  auto* c = root.add_subcommand("gui",
-                                "Graphical interface in the browser: create, pose and equip manikins (prints the URL with "
-                                "its session token; Ctrl-C stops it)");
+  auto* c =
+      root.add_subcommand("gui",
+                          "Graphical interface in the browser: create, pose and equip manikins (prints the URL with "
+                          "its session token; Ctrl-C stops it)");
   c->add_option("--port", o->port, "TCP port (0: any free port)")->check(CLI::Range(0, 65535))->capture_default_str();
   c->add_option("--host", o->host,
                 "Address to bind (default loopback only; any other address lets other machines connect)")
@@ -53,8 +54,9 @@ void setup(CLI::App& root) {
                                                 .value = opt.static_dir.string(),
                                                 .expected = "the front-end folder (with index.html)"});
     if (!std::filesystem::is_directory(opt.static_dir / "node_modules" / "three"))
-      fast::log::warn("{}: node_modules/three is missing (run npm ci there, or scripts/setup.sh): the page will not draw",
-                      opt.static_dir.string());
+      fast::log::warn(
+          "{}: node_modules/three is missing (run npm ci there, or scripts/setup.sh): the page will not draw",
+          opt.static_dir.string());
     if (!fast::gui::is_loopback_host(opt.host))
       fast::log::warn("--host {}: the GUI is reachable from other machines (anyone with the token can use it)",
                       opt.host);
