@@ -84,6 +84,24 @@ const cgMarker = new THREE.Mesh(new THREE.SphereGeometry(0.03, 20, 12),
 cgMarker.renderOrder = 10;
 scene.add(cgMarker);
 
+// IK handles: one sphere per effector at the position the server reports; drag one and release:
+// the server's IK solver moves the chain toward it (nearest reachable pose, residual shown).
+const handles = {};
+const handleGroup = new THREE.Group();
+scene.add(handleGroup);
+function placeHandles(effectors) {
+  for (const [name, p] of Object.entries(effectors)) {
+    if (!handles[name]) {
+      handles[name] = new THREE.Mesh(new THREE.SphereGeometry(0.035, 16, 10),
+        new THREE.MeshBasicMaterial({ color: 0x10a050, transparent: true, opacity: 0.75, depthTest: false }));
+      handles[name].renderOrder = 11;
+      handles[name].userData.effector = name;
+      handleGroup.add(handles[name]);
+    }
+    handles[name].position.set(...p);
+  }
+}
+
 let body = null;  // THREE.Mesh of the manikin
 let meshTags = null, vertexTag = null, tagNames = [];
 let hovered = -1;
@@ -152,11 +170,43 @@ function setView(which) {
 document.querySelectorAll("[data-view]").forEach((b) => b.addEventListener("click", () => setView(b.dataset.view)));
 
 const raycaster = new THREE.Raycaster();
+function pointer(ev) {
+  const r = renderer.domElement.getBoundingClientRect();
+  raycaster.setFromCamera(new THREE.Vector2(((ev.clientX - r.left) / r.width) * 2 - 1, -((ev.clientY - r.top) / r.height) * 2 + 1), camera);
+}
+let dragging = null;  // {handle, plane}
+renderer.domElement.addEventListener("pointerdown", (ev) => {
+  pointer(ev);
+  const hit = raycaster.intersectObjects(handleGroup.children)[0];
+  if (!hit || !current) return;
+  const normal = camera.getWorldDirection(new THREE.Vector3());
+  dragging = { handle: hit.object, plane: new THREE.Plane().setFromNormalAndCoplanarPoint(normal, hit.object.position) };
+  controls.enabled = false;
+  renderer.domElement.setPointerCapture(ev.pointerId);
+});
+renderer.domElement.addEventListener("pointerup", (ev) => {
+  if (!dragging) return;
+  const { handle } = dragging;
+  dragging = null;
+  controls.enabled = true;
+  renderer.domElement.releasePointerCapture(ev.pointerId);
+  const e = handle.userData.effector;
+  $("effector").value = e;
+  ["tx", "ty", "tz"].forEach((k, i) => { $(k).value = handle.position.getComponent(i).toFixed(4); });
+  edit("reach", async () => {
+    const s = await api("POST", `/api/manikins/${current.id}/reach`,
+      { effector: e, target_m: handle.position.toArray(), clamp: true });
+    $("residual").textContent = s.ik.residual_m.toExponential(2);
+    return s;
+  });
+});
 renderer.domElement.addEventListener("pointermove", (ev) => {
   if (!body) return;
-  const r = renderer.domElement.getBoundingClientRect();
-  const p = new THREE.Vector2(((ev.clientX - r.left) / r.width) * 2 - 1, -((ev.clientY - r.top) / r.height) * 2 + 1);
-  raycaster.setFromCamera(p, camera);
+  pointer(ev);
+  if (dragging) {
+    raycaster.ray.intersectPlane(dragging.plane, dragging.handle.position);
+    return;
+  }
   const hit = raycaster.intersectObject(body)[0];
   const t = hit ? meshTags[hit.faceIndex] : -1;
   if (t !== hovered) {
@@ -199,6 +249,7 @@ function showState(s, force = false) {
   $("warnings").innerHTML = "";
   for (const w of m.warnings) $("warnings").appendChild(Object.assign(document.createElement("li"), { textContent: w }));
   cgMarker.position.set(...m.cg_m);
+  placeHandles(s.effectors_m);
   $("attached").innerHTML = "";
   for (const name of s.equipment) {
     const li = document.createElement("li");
@@ -354,5 +405,10 @@ window.fastGui = {
   meshHeight: () => (body ? body.geometry.boundingBox.max.z - body.geometry.boundingBox.min.z : 0),
   triangles: () => (meshTags ? meshTags.length : 0),
   cgMarker: () => cgMarker.position.toArray(),
+  // a handle's position on the screen, pixels in the page (for dragging it)
+  handleOnScreen: (name) => {
+    const p = handles[name].position.clone().project(camera), r = renderer.domElement.getBoundingClientRect();
+    return [r.left + ((p.x + 1) / 2) * r.width, r.top + ((1 - p.y) / 2) * r.height];
+  },
 };
 start();

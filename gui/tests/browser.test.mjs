@@ -230,7 +230,23 @@ try {
   check(loaded.mass.cg_m.every((x, i) => near(x, cgEquip[i], 1e-9)), "loaded cg = fast manikin's");
   await page.click('[data-view="front"]');
   await page.waitForTimeout(300);
+  await page.evaluate(() => { document.getElementById("panels").scrollTop = 0; });
   await page.screenshot({ path: join(outDir, "gui_loaded.png") });
+
+  // drag the left hand's handle in the front view: the server's IK moves the arm, residual shown
+  const hand0 = loaded.effectors_m.hand_l;
+  const [hx, hy] = await page.evaluate(() => window.fastGui.handleOnScreen("hand_l"));
+  await page.mouse.move(hx, hy);
+  await page.mouse.down();
+  for (let k = 1; k <= 5; k++) await page.mouse.move(hx + 8 * k, hy - 12 * k);
+  await page.mouse.up();
+  await idle(page);
+  const dragged = await state(page);
+  const hand1 = dragged.effectors_m.hand_l;
+  const shownResidual = Number(await page.textContent("#residual"));
+  check(dragged.ik && dragged.ik.effector === "hand_l" && Math.hypot(...hand1.map((x, i) => x - hand0[i])) > 0.02,
+    `dragging the hand handle moved the hand by ${Math.hypot(...hand1.map((x, i) => x - hand0[i])).toFixed(3)} m`);
+  check(near(shownResidual, dragged.ik.residual_m, 1e-6 + 0.01 * dragged.ik.residual_m), `residual shown ${shownResidual} m`);
   check(pageErrors.length === 0, `no page errors ${pageErrors.join("; ")}`);
   log("screenshots in", outDir);
 } catch (e) {

@@ -209,12 +209,16 @@ json Api::commit(const std::string& id, ManikinSpec spec) {
 
 json Api::state(const std::string& id, const Working& w) const {
   const auto b = w.model->mesh().bounds();
+  json effectors = json::object();
+  for (const auto& e : effector_names())
+    effectors[e] = vec(effector_position(w.model->geometry(), w.model->angles_deg(), e));
   return {{"id", id},
           {"name", w.spec.name},
           {"spec", spec_to_json(w.spec)},
           {"equipment", equipment_instance_names(w.spec)},
           {"angles_deg", w.model->angles_deg()},
           {"mesh_bounds_m", {vec(b.lo), vec(b.hi)}},
+          {"effectors_m", effectors},
           {"mass", report_json(*w.model)}};
 }
 

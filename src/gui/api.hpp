@@ -114,6 +114,8 @@ class Api {
   Working& find(const std::string& id);
   // Build `spec` (validates it) and store it under `id`; the old state stays when build throws.
   nlohmann::json commit(const std::string& id, manikin::ManikinSpec spec);
+  // {id, name, spec (spec_json.hpp), equipment (instance names), angles_deg (resolved), mesh_bounds_m
+  // [lo, hi], effectors_m {effector: position}, mass (report_json)}.
   nlohmann::json state(const std::string& id, const Working& w) const;
   std::string new_id();
 
