@@ -231,7 +231,8 @@ TEST_F(GuiServer, ReachMovesTheHandToTheTargetTheSolverReaches) {
   EXPECT_LT((reached - v3(r.at("ik").at("reached_m"))).norm(), 1e-9);
   EXPECT_NEAR((reached - target).norm(), r.at("ik").at("residual_m").get<double>(), 1e-9);
   EXPECT_LT((v3(r.at("effectors_m").at("hand_r")) - reached).norm(), 1e-12);
-  EXPECT_LT((v3(s.at("effectors_m").at("head")) - effector_position(m.geometry(), m.angles_deg(), "head")).norm(), 1e-12);
+  EXPECT_LT((v3(s.at("effectors_m").at("head")) - effector_position(m.geometry(), m.angles_deg(), "head")).norm(),
+            1e-12);
   // out of reach: 400 with the distance short, pose unchanged; with clamp the nearest pose
   const std::string far =
       refused("POST", "/api/manikins/" + id + "/reach", {{"effector", "hand_r"}, {"target_m", {3, -3, 1}}}, 400);
