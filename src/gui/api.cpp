@@ -79,6 +79,17 @@ void apply_body(AnthropometryInput& b, const json& body) {
   if (auto v = number(body, "mass_kg", "kg")) b.mass_kg = *v;
 }
 
+// The library's message without its hint at the command line's --clamp: "use --clamp ..." becomes
+// `hint`, "...; --clamp ..." is cut at the semicolon.
+[[noreturn]] void rethrow_for_gui(const InputError& e, const std::string& hint) {
+  ErrorContext c = e.context();
+  const auto at = c.detail.find("--clamp");
+  if (at == std::string::npos) throw e;
+  const auto semi = c.detail.rfind(';', at);
+  c.detail = semi == std::string::npos ? hint : c.detail.substr(0, semi);
+  throw InputError(c);
+}
+
 std::string random_hex(int bytes) {
   std::random_device rd;
   std::string s;
@@ -264,7 +275,11 @@ json Api::set_pose(const std::string& id, const json& body) {
         bad(fmt::format("angles_deg.{}: expected a finite number, deg", k));
       angles[k] = v.get<double>();
     }
-    for (const auto& [k, v] : validate_angles(angles, false, "angles_deg")) spec.angles_deg[k] = v;
+    try {
+      for (const auto& [k, v] : validate_angles(angles, false, "angles_deg")) spec.angles_deg[k] = v;
+    } catch (const InputError& e) {
+      rethrow_for_gui(e, "");
+    }
   }
   return commit(id, std::move(spec));
 }
@@ -284,8 +299,12 @@ json Api::reach(const std::string& id, const json& body) {
     if (!v.is_number() || !std::isfinite(v.get<double>())) bad("target_m: expected three finite numbers, m");
     target(k) = v.get<double>();
   }
-  const IkResult ik =
-      reach_target(w.model->geometry(), w.model->angles_deg(), effector, target, flag(body, "clamp"), "target_m");
+  IkResult ik;
+  try {
+    ik = reach_target(w.model->geometry(), w.model->angles_deg(), effector, target, flag(body, "clamp"), "target_m");
+  } catch (const InputError& e) {
+    rethrow_for_gui(e, "");
+  }
   ManikinSpec spec = w.spec;
   spec.angles_deg = ik.angles_deg;
   json out = commit(id, std::move(spec));

@@ -206,6 +206,7 @@ TEST_F(GuiServer, PosesAndRefusesAnAngleBeyondItsLimit) {
       refused("PUT", "/api/manikins/" + id + "/pose", {{"angles_deg", {{"elbow_r.flexion_deg", 170}}}}, 400);
   EXPECT_NE(e.find("elbow_r"), std::string::npos) << e;
   EXPECT_NE(e.find("150"), std::string::npos) << e;
+  EXPECT_EQ(e.find("--clamp"), std::string::npos) << e;  // no hint at the command line's option
   EXPECT_NE(refused("PUT", "/api/manikins/" + id + "/pose", {{"angles_deg", {{"elbow_x.flexion_deg", 1}}}}, 400), "");
   EXPECT_NE(refused("PUT", "/api/manikins/" + id + "/pose", {{"pose", "cartwheel"}}, 400).find("box"),
             std::string::npos);
@@ -237,6 +238,8 @@ TEST_F(GuiServer, ReachMovesTheHandToTheTargetTheSolverReaches) {
   const std::string far =
       refused("POST", "/api/manikins/" + id + "/reach", {{"effector", "hand_r"}, {"target_m", {3, -3, 1}}}, 400);
   EXPECT_NE(far.find("hand_r"), std::string::npos) << far;
+  EXPECT_NE(far.find("out of reach by"), std::string::npos) << far;
+  EXPECT_EQ(far.find("--clamp"), std::string::npos) << far;
   EXPECT_EQ(call("GET", "/api/manikins/" + id).at("angles_deg"), r.at("angles_deg"));
   const json c = call("POST", "/api/manikins/" + id + "/reach",
                       {{"effector", "hand_r"}, {"target_m", {3, -3, 1}}, {"clamp", true}});
