@@ -1,4 +1,4 @@
-// The manikin database: save, list, load, copy, delete; corrupt and newer databases left unchanged.
+// The manikin database: save, list, load, copy, rename, delete; corrupt and newer databases left unchanged.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -55,6 +55,27 @@ TEST(Store, SaveListLoadCopyDelete) {
   }
   EXPECT_THROW(delete_manikin(db, "alpha"), fast::InputError);
   EXPECT_THROW(save_manikin(db, spec("bad name!")), fast::InputError);
+}
+
+TEST(Store, RenameInOneTransaction) {
+  auto db = open_manikin_database(fresh("rename"));
+  save_manikin(db, spec("alpha"));
+  save_manikin(db, spec("gamma"));
+  EXPECT_TRUE(manikin_exists(db, "alpha"));
+  rename_manikin(db, "alpha", "beta");
+  EXPECT_FALSE(manikin_exists(db, "alpha"));
+  const ManikinSpec b = load_spec(db, "beta");
+  EXPECT_EQ(b.name, "beta");
+  EXPECT_EQ(b.angles_deg, spec("beta").angles_deg);
+  EXPECT_EQ(b.equipment.size(), 1u);
+  // refused: the new name exists, the old one is absent, the new one is not a name; nothing changes
+  EXPECT_THROW(rename_manikin(db, "beta", "gamma"), fast::InputError);
+  EXPECT_THROW(rename_manikin(db, "nobody", "delta"), fast::InputError);
+  EXPECT_THROW(rename_manikin(db, "beta", "a/b"), fast::InputError);
+  const auto rows = list_manikins(db);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].name, "beta");
+  EXPECT_EQ(rows[1].name, "gamma");
 }
 
 TEST(Store, CorruptDatabaseIsAnErrorAndUnchanged) {
