@@ -102,6 +102,30 @@ function placeHandles(effectors) {
   }
 }
 
+// The skeleton (bones between joint centres) and the principal axes of inertia at the cg, on demand.
+const skeleton = new THREE.LineSegments(new THREE.BufferGeometry(),
+  new THREE.LineBasicMaterial({ color: 0x202020, depthTest: false }));
+skeleton.renderOrder = 9;
+const axes = new THREE.LineSegments(new THREE.BufferGeometry(),
+  new THREE.LineBasicMaterial({ vertexColors: true, depthTest: false }));
+axes.renderOrder = 9;
+skeleton.frustumCulled = axes.frustumCulled = false;  // their geometry is replaced on every state
+scene.add(skeleton, axes);
+function placeOverlays(s) {
+  skeleton.geometry.setAttribute("position",
+    new THREE.Float32BufferAttribute(s.skeleton_m.flatMap((b) => [...b.from_m, ...b.to_m]), 3));
+  const c = s.mass.cg_m, L = 0.45;
+  axes.geometry.setAttribute("position", new THREE.Float32BufferAttribute(
+    s.principal_axes_manikin.flatMap((a) => [c[0] - L * a[0], c[1] - L * a[1], c[2] - L * a[2], c[0] + L * a[0], c[1] + L * a[1], c[2] + L * a[2]]), 3));
+  axes.geometry.setAttribute("color", new THREE.Float32BufferAttribute([1, 0, 0, 1, 0, 0, 0, 0.6, 0, 0, 0.6, 0, 0, 0, 1, 0, 0, 1], 3));
+  skeleton.geometry.computeBoundingSphere();
+  axes.geometry.computeBoundingSphere();
+  skeleton.visible = $("show-skeleton").checked;
+  axes.visible = $("show-axes").checked;
+}
+$("show-skeleton").addEventListener("change", () => { skeleton.visible = $("show-skeleton").checked; });
+$("show-axes").addEventListener("change", () => { axes.visible = $("show-axes").checked; });
+
 let body = null;  // THREE.Mesh of the manikin
 let meshTags = null, vertexTag = null, tagNames = [];
 let hovered = -1;
@@ -250,6 +274,7 @@ function showState(s, force = false) {
   for (const w of m.warnings) $("warnings").appendChild(Object.assign(document.createElement("li"), { textContent: w }));
   cgMarker.position.set(...m.cg_m);
   placeHandles(s.effectors_m);
+  placeOverlays(s);
   $("attached").innerHTML = "";
   for (const name of s.equipment) {
     const li = document.createElement("li");

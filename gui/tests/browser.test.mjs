@@ -204,6 +204,26 @@ try {
   const centre = await coverage(page, 0.45, 0.3, 0.55, 0.7), corner = await coverage(page, 0, 0, 0.08, 0.08);
   check(centre > 0.5 && corner < 0.05, `body drawn in the centre (${(100 * centre).toFixed(0)} % of it), corners empty`);
   await page.screenshot({ path: join(outDir, "gui_front.png") });
+  // the skeleton on demand: drawn lines change pixels where the body was
+  const bodyOnly = await coverage(page, 0.2, 0.05, 0.8, 0.95);
+  await page.check("#show-skeleton");
+  await page.check("#show-axes");
+  await page.waitForTimeout(300);
+  await page.screenshot({ path: join(outDir, "gui_skeleton.png") });
+  const darkAfter = await page.evaluate(() => {
+    const src = document.querySelector("#view canvas");
+    const c = Object.assign(document.createElement("canvas"), { width: src.width, height: src.height });
+    const g = c.getContext("2d");
+    g.drawImage(src, 0, 0);
+    const d = g.getImageData(0, 0, c.width, c.height).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) if (d[i] < 50 && d[i + 1] < 50 && d[i + 2] < 50) n++;
+    return n;
+  });
+  check(darkAfter > 200 && bodyOnly > 0.1, `skeleton drawn (${darkAfter} dark pixels)`);
+  await page.uncheck("#show-skeleton");
+  await page.uncheck("#show-axes");
+  await page.waitForTimeout(200);
   // hover: the segment under the pointer is named and drawn in the highlight colour
   const box = await page.locator("#view canvas").boundingBox();
   const px0 = await pixel(page, 0.5, 0.45);

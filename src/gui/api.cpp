@@ -223,8 +223,21 @@ json Api::state(const std::string& id, const Working& w) const {
   json effectors = json::object();
   for (const auto& e : effector_names())
     effectors[e] = vec(effector_position(w.model->geometry(), w.model->angles_deg(), e));
+  // the skeleton: a bone from the centre of each joint to that of its child segment's joints
+  const auto& poses = w.model->segment_poses();
+  json bones = json::array();
+  for (const auto& j : joint_table())
+    if (j.parent >= 0)
+      bones.push_back({{"joint", j.name},
+                       {"from_m", vec(poses[static_cast<std::size_t>(j.parent)].joint_posed)},
+                       {"to_m", vec(poses[static_cast<std::size_t>(j.child)].joint_posed)}});
+  // principal axes of inertia, body axes → manikin frame (ascending moments)
+  const Eigen::Matrix3d to_manikin = w.model->to_body().rotation.matrix().transpose();
+  const Eigen::Matrix3d axes = to_manikin * mesh::principal_axes(w.model->total_body().inertia_cg).axes;
   return {{"id", id},
           {"name", w.spec.name},
+          {"skeleton_m", bones},
+          {"principal_axes_manikin", {vec(axes.col(0)), vec(axes.col(1)), vec(axes.col(2))}},
           {"spec", spec_to_json(w.spec)},
           {"equipment", equipment_instance_names(w.spec)},
           {"angles_deg", w.model->angles_deg()},

@@ -115,7 +115,8 @@ class Api {
   // Build `spec` (validates it) and store it under `id`; the old state stays when build throws.
   nlohmann::json commit(const std::string& id, manikin::ManikinSpec spec);
   // {id, name, spec (spec_json.hpp), equipment (instance names), angles_deg (resolved), mesh_bounds_m
-  // [lo, hi], effectors_m {effector: position}, mass (report_json)}.
+  // [lo, hi], effectors_m {effector: position}, skeleton_m [{joint, from_m, to_m}] (bones between joint
+  // centres), principal_axes_manikin (3 unit vectors, ascending moments), mass (report_json)}.
   nlohmann::json state(const std::string& id, const Working& w) const;
   std::string new_id();
 

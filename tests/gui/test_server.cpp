@@ -138,6 +138,15 @@ TEST_F(GuiServer, CreatesAManikinWithTheLibrarysMassProperties) {
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(s.at("mass").at("inertia_kg_m2")[r][c].get<double>(), I(r, c), 1e-12);
   EXPECT_EQ(s.at("mass").at("principal_axes_body").size(), 3u);
+  // principal axes in the manikin frame: I·a = λ·a for the inertia in manikin axes
+  const Eigen::Matrix3d Rmb = m.to_body().rotation.matrix().transpose();
+  const Eigen::Matrix3d Im = Rmb * I * Rmb.transpose();
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d a = v3(s.at("principal_axes_manikin")[static_cast<std::size_t>(k)]);
+    const double lambda = s.at("mass").at("principal_moments_kg_m2")[static_cast<std::size_t>(k)].get<double>();
+    EXPECT_LT((Im * a - lambda * a).norm(), 1e-9);
+  }
+  EXPECT_EQ(s.at("skeleton_m").size(), joint_table().size() - 1);  // every joint but the pelvis
   EXPECT_TRUE(s.at("mass").at("warnings").is_array());
   // the same state comes back by id
   const json g = call("GET", "/api/manikins/" + s.at("id").get<std::string>());
