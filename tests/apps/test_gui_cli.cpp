@@ -30,8 +30,9 @@ fast::test::CliResult run(const std::string& args) {
 // Start `fast ARGS` (a server), stop it by its PID after `seconds`; its stdout and stderr.
 fast::test::CliResult serve_for(const std::string& args, int seconds) {
   const fs::path d = scratch();
-  const std::string cmd = "cd " + d.string() + " && (" + FAST_BINARY + " " + args + " > out.txt 2> err.txt & pid=$!; sleep " +
-                          std::to_string(seconds) + "; kill $pid; wait $pid) >/dev/null 2>&1";
+  const std::string cmd = "cd " + d.string() + " && (" + FAST_BINARY + " " + args +
+                          " > out.txt 2> err.txt & pid=$!; sleep " + std::to_string(seconds) +
+                          "; kill $pid; wait $pid) >/dev/null 2>&1";
   fast::test::CliResult r;
   r.code = std::system(cmd.c_str());
   r.out = fast::test::slurp(d / "out.txt");
