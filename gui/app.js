@@ -286,6 +286,8 @@ function showState(s, force = false) {
     $("attached").appendChild(li);
   }
   if (s.name && !$("save-name").value) $("save-name").value = s.name;
+  $("undo").disabled = !s.undo;
+  $("redo").disabled = !s.redo;
   updateExportLink();
   forceFields = false;
 }
@@ -400,6 +402,27 @@ async function refreshList() {
     ul.appendChild(li);
   }
 }
+
+// ---- undo, redo, keyboard ----------------------------------------------------------------------
+
+const undo = () => current && edit("db", () => api("POST", `/api/manikins/${current.id}/undo`));
+const redo = () => current && edit("db", () => api("POST", `/api/manikins/${current.id}/redo`));
+$("undo").addEventListener("click", undo);
+$("redo").addEventListener("click", redo);
+document.addEventListener("keydown", (ev) => {
+  if (ev.target.closest("input, select, textarea")) return;  // typing in a field
+  const k = ev.key.toLowerCase();
+  if ((ev.ctrlKey || ev.metaKey) && k === "z") { ev.preventDefault(); (ev.shiftKey ? redo : undo)(); return; }
+  if ((ev.ctrlKey || ev.metaKey) && k === "y") { ev.preventDefault(); redo(); return; }
+  if (ev.ctrlKey || ev.metaKey || ev.altKey) return;
+  const toggle = (id) => { $(id).checked = !$(id).checked; $(id).dispatchEvent(new Event("change")); };
+  if (k === "1") setView("front");
+  else if (k === "2") setView("side");
+  else if (k === "3") setView("top");
+  else if (k === "k") toggle("show-skeleton");
+  else if (k === "a") toggle("show-axes");
+  else if (ev.key === "?") $("panel-help").open = !$("panel-help").open;
+});
 
 // ---- start --------------------------------------------------------------------------------------
 

@@ -236,6 +236,16 @@ try {
     `the hovered segment changes colour (${px0.slice(0, 3)} → ${px1.slice(0, 3)})`);
   await page.screenshot({ path: join(outDir, "gui_hover.png") });
 
+  // undo and redo by the keyboard: the container off and on again
+  await page.locator("#view canvas").click({ position: { x: 5, y: 5 } });  // focus off the fields
+  await page.keyboard.press("Control+z");
+  await idle(page);
+  check((await state(page)).equipment.length === 0 && !(await page.textContent("#attached")).includes("container"), "Ctrl+Z: container removed");
+  await page.keyboard.press("Control+y");
+  await idle(page);
+  s = await state(page);
+  check(s.equipment.join() === "container" && s.mass.cg_m.every((x, i) => near(x, cgEquip[i], 1e-9)), "Ctrl+Y: container back, cg as before");
+
   // save, reload the page, load it back
   await page.fill("#save-name", "jumper");
   await page.click("#save");

@@ -210,9 +210,14 @@ Api::Working& Api::find(const std::string& id) {
   return it->second;
 }
 
-json Api::commit(const std::string& id, ManikinSpec spec) {
+json Api::commit(const std::string& id, ManikinSpec spec, bool record) {
   auto model = std::make_shared<const ManikinModel>(ManikinModel::build(spec));  // throws: nothing stored
   Working& w = working_[id];
+  if (record && w.model) {
+    w.undo.push_back(w.spec);
+    if (w.undo.size() > kMaxUndo) w.undo.erase(w.undo.begin());
+    w.redo.clear();
+  }
   w.spec = std::move(spec);
   w.model = std::move(model);
   return state(id, w);
@@ -237,6 +242,8 @@ json Api::state(const std::string& id, const Working& w) const {
   return {{"id", id},
           {"name", w.spec.name},
           {"skeleton_m", bones},
+          {"undo", w.undo.size()},
+          {"redo", w.redo.size()},
           {"principal_axes_manikin", {vec(axes.col(0)), vec(axes.col(1)), vec(axes.col(2))}},
           {"spec", spec_to_json(w.spec)},
           {"equipment", equipment_instance_names(w.spec)},
@@ -350,6 +357,28 @@ json Api::mass(const std::string& id) {
 
 MeshArrays Api::mesh(const std::string& id) {
   return mesh_arrays(*find(id).model);
+}
+
+json Api::undo(const std::string& id) {
+  Working& w = find(id);
+  if (w.undo.empty()) throw ApiError(409, "nothing to undo");
+  ManikinSpec now = w.spec, back = w.undo.back();
+  back.name = now.name;  // the saved name is not an edit
+  commit(id, std::move(back), false);
+  w.undo.pop_back();
+  w.redo.push_back(std::move(now));
+  return state(id, w);
+}
+
+json Api::redo(const std::string& id) {
+  Working& w = find(id);
+  if (w.redo.empty()) throw ApiError(409, "nothing to redo");
+  ManikinSpec now = w.spec, forward = w.redo.back();
+  forward.name = now.name;
+  commit(id, std::move(forward), false);
+  w.redo.pop_back();
+  w.undo.push_back(std::move(now));
+  return state(id, w);
 }
 
 void Api::close(const std::string& id) {

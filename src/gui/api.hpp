@@ -87,6 +87,10 @@ class Api {
   // GET /api/manikins/{id}/mass: mass properties (mass, cg, inertia in body axes, principal axes, warnings).
   nlohmann::json mass(const std::string& id);
   MeshArrays mesh(const std::string& id);
+  // POST /api/manikins/{id}/undo, /redo: back to the specification before the last edit (body,
+  // pose, reach, equipment), or forward again; 409 when there is nothing to undo or redo.
+  nlohmann::json undo(const std::string& id);
+  nlohmann::json redo(const std::string& id);
   // DELETE /api/manikins/{id}: forget a working manikin (the database is not touched).
   void close(const std::string& id);
 
@@ -110,13 +114,17 @@ class Api {
   struct Working {
     manikin::ManikinSpec spec;
     std::shared_ptr<const manikin::ManikinModel> model;
+    std::vector<manikin::ManikinSpec> undo, redo;  // earlier / undone specifications, newest last
   };
+  static constexpr std::size_t kMaxUndo = 200;
   Working& find(const std::string& id);
   // Build `spec` (validates it) and store it under `id`; the old state stays when build throws.
-  nlohmann::json commit(const std::string& id, manikin::ManikinSpec spec);
+  // An edit (`record`) puts the old specification on the undo stack and clears the redo stack.
+  nlohmann::json commit(const std::string& id, manikin::ManikinSpec spec, bool record = true);
   // {id, name, spec (spec_json.hpp), equipment (instance names), angles_deg (resolved), mesh_bounds_m
   // [lo, hi], effectors_m {effector: position}, skeleton_m [{joint, from_m, to_m}] (bones between joint
-  // centres), principal_axes_manikin (3 unit vectors, ascending moments), mass (report_json)}.
+  // centres), principal_axes_manikin (3 unit vectors, ascending moments), undo and redo (steps
+  // available), mass (report_json)}.
   nlohmann::json state(const std::string& id, const Working& w) const;
   std::string new_id();
 

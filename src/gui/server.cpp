@@ -159,6 +159,10 @@ Server::Server(ServerOptions options) : options_(std::move(options)) {
   http.Delete(R"(/api/manikins/([^/]+)/equipment/([^/]+))", json_route([impl, id_of](const httplib::Request& req) {
                 return impl->api.remove_equipment(id_of(req), std::string(req.matches[2]));
               }));
+  http.Post(R"(/api/manikins/([^/]+)/undo)",
+            json_route([impl, id_of](const httplib::Request& req) { return impl->api.undo(id_of(req)); }));
+  http.Post(R"(/api/manikins/([^/]+)/redo)",
+            json_route([impl, id_of](const httplib::Request& req) { return impl->api.redo(id_of(req)); }));
   http.Get(R"(/api/manikins/([^/]+)/mass)",
            json_route([impl, id_of](const httplib::Request& req) { return impl->api.mass(id_of(req)); }));
   http.Get(R"(/api/manikins/([^/]+)/mesh)", [impl, id_of](const httplib::Request& req, httplib::Response& res) {

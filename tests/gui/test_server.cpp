@@ -278,6 +278,30 @@ TEST_F(GuiServer, EquipmentMovesTheCgByWhatTheLibraryComputes) {
   EXPECT_TRUE(r.at("equipment").empty());
 }
 
+TEST_F(GuiServer, UndoAndRedoEdits) {
+  const json s0 = call("POST", "/api/manikins", {{"stature_m", 1.80}, {"mass_kg", 80}});
+  const std::string id = s0.at("id");
+  EXPECT_EQ(s0.at("undo"), 0);
+  refused("POST", "/api/manikins/" + id + "/undo", nullptr, 409);
+  const json s1 = call("PUT", "/api/manikins/" + id + "/pose", {{"pose", "box"}});
+  const json s2 = call("POST", "/api/manikins/" + id + "/equipment", {{"item", "container"}});
+  refused("PUT", "/api/manikins/" + id + "/pose", {{"angles_deg", {{"knee_l.flexion_deg", -90}}}}, 400);  // no step
+  EXPECT_EQ(call("GET", "/api/manikins/" + id).at("undo"), 2);
+  const json u1 = call("POST", "/api/manikins/" + id + "/undo");
+  EXPECT_EQ(u1.at("mass").at("cg_m"), s1.at("mass").at("cg_m"));
+  EXPECT_TRUE(u1.at("equipment").empty());
+  const json u0 = call("POST", "/api/manikins/" + id + "/undo");
+  EXPECT_EQ(u0.at("spec"), s0.at("spec"));
+  EXPECT_EQ(u0.at("redo"), 2);
+  const json r1 = call("POST", "/api/manikins/" + id + "/redo");
+  EXPECT_EQ(r1.at("spec"), s1.at("spec"));
+  EXPECT_EQ(call("POST", "/api/manikins/" + id + "/redo").at("spec"), s2.at("spec"));
+  refused("POST", "/api/manikins/" + id + "/redo", nullptr, 409);
+  // a new edit after an undo drops the redo steps
+  call("POST", "/api/manikins/" + id + "/undo");
+  EXPECT_EQ(call("PUT", "/api/manikins/" + id + "/body", {{"mass_kg", 90}}).at("redo"), 0);
+}
+
 TEST_F(GuiServer, UnknownManikinsAndRoutesAre404) {
   EXPECT_NE(refused("GET", "/api/manikins/m99", nullptr, 404).find("m99"), std::string::npos);
   refused("PUT", "/api/manikins/m99/pose", {{"pose", "box"}}, 404);
