@@ -276,15 +276,40 @@ function showState(s, force = false) {
   placeHandles(s.effectors_m);
   placeOverlays(s);
   $("attached").innerHTML = "";
-  for (const name of s.equipment) {
+  s.equipment.forEach((name, i) => {
+    const item = s.spec.equipment[i];
     const li = document.createElement("li");
-    li.textContent = name + " ";
+    li.dataset.item = name;
+    li.append(name + " ");
     const b = Object.assign(document.createElement("button"), { textContent: "remove" });
     b.dataset.item = name;
-    b.addEventListener("click", () => edit("item", () => api("DELETE", `/api/manikins/${current.id}/equipment/${encodeURIComponent(name)}`)));
+    b.addEventListener("click", () => edit(`place-${name}`, () => api("DELETE", `/api/manikins/${current.id}/equipment/${encodeURIComponent(name)}`)));
     li.appendChild(b);
+    // placement on the body: offset (m, standing manikin axes) and rotation (deg about x, y, z)
+    const row = document.createElement("div");
+    row.className = "row";
+    const fields = (key, values, step, unit) => {
+      const inputs = values.map((v) => Object.assign(document.createElement("input"), { type: "number", step, value: v }));
+      inputs.forEach((el, k) => { el.dataset.place = `${key}.${k}`; });
+      row.append(Object.assign(document.createElement("span"), { className: "unit", textContent: key.replace(/_(m|deg)$/, "") }),
+        ...inputs, Object.assign(document.createElement("span"), { className: "unit", textContent: unit }));
+      return inputs;
+    };
+    const offset = fields("offset_m", item.offset_m, 0.01, "m");
+    const rotation = fields("rotation_deg", item.rotation_deg, 5, "deg");
+    const err = Object.assign(document.createElement("span"), { className: "err" });
+    err.dataset.for = `place-${name}`;
+    row.appendChild(err);
+    const send = () => {
+      const body = { offset_m: offset.map((el) => Number(el.value)), rotation_deg: rotation.map((el) => Number(el.value)) };
+      const now = current.spec.equipment[i];
+      if (JSON.stringify([now.offset_m, now.rotation_deg]) === JSON.stringify([body.offset_m, body.rotation_deg])) return;  // no change
+      edit(`place-${name}`, () => api("PUT", `/api/manikins/${current.id}/equipment/${encodeURIComponent(name)}`, body));
+    };
+    [...offset, ...rotation].forEach((el) => el.addEventListener("change", send));
+    li.appendChild(row);
     $("attached").appendChild(li);
-  }
+  });
   if (s.name && !$("save-name").value) $("save-name").value = s.name;
   $("undo").disabled = !s.undo;
   $("redo").disabled = !s.redo;
@@ -310,6 +335,7 @@ function updateExportLink() {
 ["export-format", "export-frame", "export-surface"].forEach((id) => $(id).addEventListener("change", updateExportLink));
 
 function bodyEdit(key, payload) {
+  if (current && !("preset" in payload) && Object.entries(payload).every(([k, v]) => current.spec[k] === v)) return;  // no change
   edit(key, () => api("PUT", `/api/manikins/${current.id}/body`, payload));
 }
 $("sex").addEventListener("change", () => bodyEdit("sex", { sex: $("sex").value }));

@@ -197,6 +197,19 @@ try {
   const marker = await page.evaluate(() => window.fastGui.cgMarker());
   check(marker.every((x, i) => near(x, s.mass.cg_m[i], 1e-9)), "cg marker at the cg");
   check((await page.textContent("#attached")).includes("container"), "container listed");
+  // move the container 5 cm on the body: the cg shown follows the server's, then undo puts it back
+  const offsetX = '#attached li[data-item="container"] input[data-place="offset_m.0"]';
+  await page.fill(offsetX, String(s.spec.equipment[0].offset_m[0] - 0.05));
+  await page.dispatchEvent(offsetX, "change");
+  await idle(page);
+  const placed = await state(page);
+  const shownPlaced = (await page.textContent("#m-cg")).split(",").map(Number);
+  check(near(placed.spec.equipment[0].offset_m[0], s.spec.equipment[0].offset_m[0] - 0.05, 1e-12) &&
+    shownPlaced.every((x, i) => near(x, placed.mass.cg_m[i], 6e-5)) && Math.abs(placed.mass.cg_m[0] - s.mass.cg_m[0]) > 1e-3,
+    `container moved: cg x ${s.mass.cg_m[0].toFixed(4)} → ${placed.mass.cg_m[0].toFixed(4)} m`);
+  await page.click("#undo");
+  await idle(page);
+  check((await state(page)).mass.cg_m.every((x, i) => near(x, cgEquip[i], 1e-9)), "undo: container back in place");
 
   // the picture: front view, body in the centre of the canvas, background in the corners
   await page.click('[data-view="front"]');

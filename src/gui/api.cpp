@@ -340,14 +340,55 @@ json Api::add_equipment(const std::string& id, const json& body) {
   return commit(id, std::move(spec));
 }
 
-json Api::remove_equipment(const std::string& id, const std::string& instance) {
-  ManikinSpec spec = find(id).spec;
+namespace {
+// Index of an attached item by instance name; 404 listing the attached ones otherwise.
+std::size_t item_index(const ManikinSpec& spec, const std::string& id, const std::string& instance) {
   const auto names = equipment_instance_names(spec);
   const auto it = std::find(names.begin(), names.end(), instance);
   if (it == names.end())
     throw ApiError(404, fmt::format("no item {} on {} (attached: {})", instance, id,
                                     names.empty() ? std::string("none") : fmt::format("{}", fmt::join(names, ", "))));
-  spec.equipment.erase(spec.equipment.begin() + (it - names.begin()));
+  return static_cast<std::size_t>(it - names.begin());
+}
+
+// Three finite numbers under `key` (unit in the message), or nothing when absent.
+std::optional<Eigen::Vector3d> vector3(const json& body, const std::string& key, const char* unit) {
+  if (!body.contains(key)) return std::nullopt;
+  const json& a = body.at(key);
+  if (!a.is_array() || a.size() != 3) bad(fmt::format("{}: expected [x, y, z], {}", key, unit));
+  Eigen::Vector3d v;
+  for (int k = 0; k < 3; ++k) {
+    const json& x = a.at(static_cast<std::size_t>(k));
+    if (!x.is_number() || !std::isfinite(x.get<double>()))
+      bad(fmt::format("{}: expected three finite numbers, {}", key, unit));
+    v(k) = x.get<double>();
+  }
+  return v;
+}
+}  // namespace
+
+json Api::remove_equipment(const std::string& id, const std::string& instance) {
+  ManikinSpec spec = find(id).spec;
+  spec.equipment.erase(spec.equipment.begin() + static_cast<std::ptrdiff_t>(item_index(spec, id, instance)));
+  return commit(id, std::move(spec));
+}
+
+json Api::place_equipment(const std::string& id, const std::string& instance, const json& body) {
+  object_body(body);
+  ManikinSpec spec = find(id).spec;
+  EquipmentDef& e = spec.equipment[item_index(spec, id, instance)];
+  const auto offset = vector3(body, "offset_m", "m");
+  const auto rotation = vector3(body, "rotation_deg", "deg");
+  if (!offset && !rotation) bad("give offset_m [x, y, z] (m) and/or rotation_deg [x, y, z] (deg)");
+  if (offset) {
+    if (offset->norm() > 1.0)
+      bad(fmt::format("offset_m: {:.3f} m from its anchor: expected at most 1 m", offset->norm()));
+    e.offset_m = *offset;
+  }
+  if (rotation) {
+    if (rotation->cwiseAbs().maxCoeff() > 360) bad("rotation_deg: expected angles within ±360 deg");
+    e.rotation_deg = *rotation;
+  }
   return commit(id, std::move(spec));
 }
 

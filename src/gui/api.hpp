@@ -84,6 +84,9 @@ class Api {
   // POST /api/manikins/{id}/equipment {item}; DELETE /api/manikins/{id}/equipment/{instance}.
   nlohmann::json add_equipment(const std::string& id, const nlohmann::json& body);
   nlohmann::json remove_equipment(const std::string& id, const std::string& instance);
+  // PUT /api/manikins/{id}/equipment/{instance}: move or rotate an item on the body,
+  // {offset_m: [x, y, z]} (manikin axes of the standing pose, m) and/or {rotation_deg: [x, y, z]}.
+  nlohmann::json place_equipment(const std::string& id, const std::string& instance, const nlohmann::json& body);
   // GET /api/manikins/{id}/mass: mass properties (mass, cg, inertia in body axes, principal axes, warnings).
   nlohmann::json mass(const std::string& id);
   MeshArrays mesh(const std::string& id);

@@ -163,6 +163,9 @@ Server::Server(ServerOptions options) : options_(std::move(options)) {
             json_route([impl, id_of](const httplib::Request& req) { return impl->api.undo(id_of(req)); }));
   http.Post(R"(/api/manikins/([^/]+)/redo)",
             json_route([impl, id_of](const httplib::Request& req) { return impl->api.redo(id_of(req)); }));
+  http.Put(R"(/api/manikins/([^/]+)/equipment/([^/]+))", json_route([impl, id_of](const httplib::Request& req) {
+             return impl->api.place_equipment(id_of(req), std::string(req.matches[2]), parse_body(req));
+           }));
   http.Get(R"(/api/manikins/([^/]+)/mass)",
            json_route([impl, id_of](const httplib::Request& req) { return impl->api.mass(id_of(req)); }));
   http.Get(R"(/api/manikins/([^/]+)/mesh)", [impl, id_of](const httplib::Request& req, httplib::Response& res) {

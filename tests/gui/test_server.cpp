@@ -273,7 +273,21 @@ TEST_F(GuiServer, EquipmentMovesTheCgByWhatTheLibraryComputes) {
   EXPECT_NE(refused("POST", "/api/manikins/" + id + "/equipment", {{"item", "piano"}}, 400).find("container"),
             std::string::npos);
   EXPECT_NE(refused("DELETE", "/api/manikins/" + id + "/equipment/helmet", nullptr, 404), "");
-  const json r = call("DELETE", "/api/manikins/" + id + "/equipment/container");
+  // moved 5 cm back and turned 10 deg about z: the cg the library computes for that placement
+  const json moved = call("PUT", "/api/manikins/" + id + "/equipment/container",
+                          {{"offset_m", {-0.05, 0, 0}}, {"rotation_deg", {0, 0, 10}}});
+  spec.equipment[0].offset_m = Eigen::Vector3d(-0.05, 0, 0);
+  spec.equipment[0].rotation_deg = Eigen::Vector3d(0, 0, 10);
+  const ManikinModel placed = ManikinModel::build(spec);
+  EXPECT_LT((v3(moved.at("mass").at("cg_m")) - placed.total().cg).norm(), 1e-12);
+  EXPECT_GT((placed.total().cg - m.total().cg).norm(), 1e-4);
+  EXPECT_DOUBLE_EQ(moved.at("spec").at("equipment")[0].at("offset_m")[0].get<double>(), -0.05);
+  refused("PUT", "/api/manikins/" + id + "/equipment/container", {{"offset_m", {5, 0, 0}}}, 400);
+  refused("PUT", "/api/manikins/" + id + "/equipment/container", {{"rotation_deg", {0, "x", 0}}}, 400);
+  refused("PUT", "/api/manikins/" + id + "/equipment/container", json::object(), 400);
+  refused("PUT", "/api/manikins/" + id + "/equipment/helmet", {{"offset_m", {0, 0, 0}}}, 404);
+  EXPECT_EQ(call("GET", "/api/manikins/" + id).at("mass").at("cg_m"), moved.at("mass").at("cg_m"));
+  const json r = call("DELETE", "/api/manikins/" + id + "/equipment/container");  // the moved one
   EXPECT_EQ(r.at("mass").at("cg_m"), s.at("mass").at("cg_m"));
   EXPECT_TRUE(r.at("equipment").empty());
 }
