@@ -17,10 +17,11 @@ async function api(method, path, body) {
   pending++;
   document.body.dataset.busy = "1";
   try {
+    const raw = body instanceof ArrayBuffer;  // a file's bytes (mesh upload), else JSON
     const res = await fetch(path, {
       method,
-      headers: { "X-Fast-Token": token, ...(body === undefined ? {} : { "Content-Type": "application/json" }) },
-      body: body === undefined ? undefined : JSON.stringify(body),
+      headers: { "X-Fast-Token": token, ...(body === undefined ? {} : { "Content-Type": raw ? "application/octet-stream" : "application/json" }) },
+      body: body === undefined ? undefined : raw ? body : JSON.stringify(body),
     });
     if (!res.ok) {
       let msg = `${res.status} ${res.statusText}`;
@@ -44,7 +45,11 @@ function fieldError(key, err) {
 // `key`, a new state redraws everything.
 let queue = Promise.resolve();
 function edit(key, work) {
-  queue = queue.then(() => runEdit(key, work));
+  pending++;  // busy from the moment the edit is queued (the browser test waits for idle)
+  document.body.dataset.busy = "1";
+  queue = queue.then(() => runEdit(key, work)).finally(() => {
+    if (--pending === 0) document.body.dataset.busy = "0";
+  });
   return queue;
 }
 async function runEdit(key, work) {
@@ -392,6 +397,18 @@ function buildPanels() {
     $("joints").appendChild(d);
   }
   for (const e of info.equipment) $("item").appendChild(new Option(`${e.name} (${e.mass_kg} kg)`, e.name));
+  for (const seg of info.segments) $("upload-segment").appendChild(new Option(seg, seg));
+  $("upload-segment").value = "upper_torso";
+  for (const a of info.anchors) $("upload-anchor").appendChild(new Option(a, a));
+  $("upload").addEventListener("click", () => edit("upload", async () => {
+    const file = $("upload-file").files[0];
+    if (!file) throw new Error("choose an STL or OBJ file first");
+    const format = file.name.toLowerCase().endsWith(".obj") ? "obj" : "stl";
+    const q = new URLSearchParams({ name: $("upload-name").value || file.name.replace(/\.[^.]*$/, "").replace(/[^A-Za-z0-9._-]/g, "_"),
+      mass_kg: $("upload-mass").value, mesh_scale: $("upload-scale").value, segment: $("upload-segment").value,
+      anchor: $("upload-anchor").value, format });
+    return api("POST", `/api/manikins/${current.id}/equipment/upload?${q}`, await file.arrayBuffer());
+  }));
   $("add-item").addEventListener("click", () => edit("item", () => api("POST", `/api/manikins/${current.id}/equipment`, { item: $("item").value })));
   $("save").addEventListener("click", () => edit("save", async () => {
     const s = await api("POST", "/api/db/save", { id: current.id, name: $("save-name").value, replace: $("replace").checked });

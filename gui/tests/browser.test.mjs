@@ -249,6 +249,15 @@ try {
     `the hovered segment changes colour (${px0.slice(0, 3)} → ${px1.slice(0, 3)})`);
   await page.screenshot({ path: join(outDir, "gui_hover.png") });
 
+  // a malformed mesh upload: the server's message next to the upload button, nothing attached
+  writeFileSync(join(work, "broken.stl"), "solid broken\nfacet normal 0 0 1\n");
+  await page.setInputFiles("#upload-file", join(work, "broken.stl"));
+  await page.fill("#upload-mass", "2");
+  await page.click("#upload");
+  await idle(page);
+  const upErr = await page.textContent('.err[data-for="upload"]');
+  check(upErr.length > 0 && (await state(page)).equipment.join() === "container", `malformed upload refused: "${upErr}"`);
+
   // undo and redo by the keyboard: the container off and on again
   await page.locator("#view canvas").click({ position: { x: 5, y: 5 } });  // focus off the fields
   await page.keyboard.press("Control+z");

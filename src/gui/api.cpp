@@ -159,7 +159,8 @@ std::string mesh_binary(const MeshArrays& a) {
   return out;
 }
 
-Api::Api(std::filesystem::path db_file) : db_file_(std::move(db_file)) {
+Api::Api(std::filesystem::path db_file)
+    : db_file_(std::move(db_file)), mesh_dir_(std::filesystem::absolute(db_file_).string() + ".meshes") {
   open_manikin_database(db_file_);  // creates the file and the schema, or refuses a bad file now
 }
 
@@ -197,6 +198,7 @@ json Api::info() const {
             {"mass_kg", {kMinMass_kg, kMaxMass_kg}},
             {"bmi_kg_m2", {kMinBmi, kMaxBmi}}}},
           {"export_formats", {"stl", "stl-ascii", "obj", "glb"}},
+          {"anchors", equipment_anchors()},
           {"database", db_file_.string()}};
 }
 
@@ -371,6 +373,63 @@ json Api::remove_equipment(const std::string& id, const std::string& instance) {
   ManikinSpec spec = find(id).spec;
   spec.equipment.erase(spec.equipment.begin() + static_cast<std::ptrdiff_t>(item_index(spec, id, instance)));
   return commit(id, std::move(spec));
+}
+
+json Api::upload_equipment(const std::string& id, const std::map<std::string, std::string>& params,
+                           const std::string& bytes) {
+  ManikinSpec spec = find(id).spec;
+  auto param = [&](const std::string& key) -> std::optional<std::string> {
+    const auto it = params.find(key);
+    return it == params.end() ? std::nullopt : std::optional<std::string>(it->second);
+  };
+  auto positive = [&](const std::string& key, const char* unit, double fallback) {
+    const auto t = param(key);
+    if (!t) {
+      if (fallback > 0) return fallback;
+      bad(fmt::format("{}: missing (a positive number, {})", key, unit));
+    }
+    char* end = nullptr;
+    const double v = std::strtod(t->c_str(), &end);
+    if (end == t->c_str() || *end != '\0' || !std::isfinite(v) || v <= 0)
+      bad(fmt::format("{}: {} is not a positive number, {}", key, *t, unit));
+    return v;
+  };
+  EquipmentDef e;
+  e.name = param("name").value_or("");
+  try {
+    check_manikin_name(e.name);  // the same rule: 1-64 of letters, digits, '-', '_', '.'
+  } catch (const InputError&) {
+    bad(fmt::format("name: '{}' is not 1-64 letters, digits, '-', '_' or '.'", e.name));
+  }
+  e.shape = "mesh";
+  e.mass_kg = positive("mass_kg", "kg", 0);
+  e.mesh_scale = positive("mesh_scale", "factor to m", 1);
+  e.segment = param("segment").value_or("");
+  segment_index(e.segment);  // InputError listing the segments
+  e.anchor = param("anchor").value_or("origin");
+  const auto& anchors = equipment_anchors();
+  if (std::find(anchors.begin(), anchors.end(), e.anchor) == anchors.end())
+    bad(fmt::format("anchor: {} is not one of {}", e.anchor, fmt::join(anchors, ", ")));
+  const std::string format = param("format").value_or("stl");
+  if (format != "stl" && format != "obj") bad(fmt::format("format: {} is not stl or obj", format));
+  if (bytes.empty()) bad("the request body: expected the mesh file's bytes");
+  e.note = "uploaded in fast gui";
+  std::filesystem::create_directories(mesh_dir_);
+  const std::filesystem::path file = mesh_dir_ / fmt::format("{}-{}.{}", e.name, random_hex(8), format);
+  {
+    std::ofstream out(file, std::ios::binary);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    if (!out) throw RuntimeError(fmt::format("cannot write {}", file.string()));
+  }
+  e.file = file.string();
+  spec.equipment.push_back(e);
+  try {
+    return commit(id, std::move(spec));
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove(file, ec);
+    throw;
+  }
 }
 
 json Api::place_equipment(const std::string& id, const std::string& instance, const json& body) {

@@ -63,6 +63,7 @@ std::string mesh_binary(const MeshArrays& a);
 // Not thread-safe: the server calls it under one lock.
 class Api {
  public:
+  // Uploaded item meshes go to `<db file>.meshes/` beside the database.
   explicit Api(std::filesystem::path db_file);
 
   // Static facts for the panels: poses, joints with DOFs and limits (deg), effectors, catalogue,
@@ -84,6 +85,12 @@ class Api {
   // POST /api/manikins/{id}/equipment {item}; DELETE /api/manikins/{id}/equipment/{instance}.
   nlohmann::json add_equipment(const std::string& id, const nlohmann::json& body);
   nlohmann::json remove_equipment(const std::string& id, const std::string& instance);
+  // POST /api/manikins/{id}/equipment/upload?name&mass_kg&segment[&anchor&mesh_scale&format]: a user's
+  // closed STL or OBJ (the request body) as an item of that mass (uniform density), attached to the
+  // segment. The file is kept in mesh_dir (the item's specification refers to it); a mesh that the
+  // library refuses (unreadable, open, inside out) is 400 and nothing is kept.
+  nlohmann::json upload_equipment(const std::string& id, const std::map<std::string, std::string>& params,
+                                  const std::string& bytes);
   // PUT /api/manikins/{id}/equipment/{instance}: move or rotate an item on the body,
   // {offset_m: [x, y, z]} (manikin axes of the standing pose, m) and/or {rotation_deg: [x, y, z]}.
   nlohmann::json place_equipment(const std::string& id, const std::string& instance, const nlohmann::json& body);
@@ -131,7 +138,7 @@ class Api {
   nlohmann::json state(const std::string& id, const Working& w) const;
   std::string new_id();
 
-  std::filesystem::path db_file_;
+  std::filesystem::path db_file_, mesh_dir_;
   std::map<std::string, Working> working_;
   int next_id_ = 1;
 };

@@ -163,6 +163,11 @@ Server::Server(ServerOptions options) : options_(std::move(options)) {
             json_route([impl, id_of](const httplib::Request& req) { return impl->api.undo(id_of(req)); }));
   http.Post(R"(/api/manikins/([^/]+)/redo)",
             json_route([impl, id_of](const httplib::Request& req) { return impl->api.redo(id_of(req)); }));
+  http.Post(R"(/api/manikins/([^/]+)/equipment/upload)", json_route([impl, id_of](const httplib::Request& req) {
+              std::map<std::string, std::string> params;
+              for (const auto& [k, v] : req.params) params[k] = v;
+              return impl->api.upload_equipment(id_of(req), params, req.body);
+            }));
   http.Put(R"(/api/manikins/([^/]+)/equipment/([^/]+))", json_route([impl, id_of](const httplib::Request& req) {
              return impl->api.place_equipment(id_of(req), std::string(req.matches[2]), parse_body(req));
            }));

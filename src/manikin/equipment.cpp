@@ -24,6 +24,10 @@ const std::vector<std::string> kShapes = {"rounded_box", "cylinder", "ellipsoid"
 const std::vector<std::string> kAnchors = {"origin", "back", "front", "top", "bottom", "left", "right"};
 }  // namespace
 
+const std::vector<std::string>& equipment_anchors() {
+  return kAnchors;
+}
+
 Eigen::Matrix3d EquipmentDef::rotation() const {
   return (Eigen::AngleAxisd(units::deg_to_rad(rotation_deg.z()), Eigen::Vector3d::UnitZ()) *
           Eigen::AngleAxisd(units::deg_to_rad(rotation_deg.y()), Eigen::Vector3d::UnitY()) *

@@ -57,6 +57,8 @@ struct EquipmentDef {
   Eigen::Matrix3d rotation() const;
 };
 
+// The anchor names: origin, back, front, top, bottom, left, right.
+const std::vector<std::string>& equipment_anchors();
 const std::string& builtin_catalogue_toml();
 std::vector<EquipmentDef> builtin_equipment();
 // Read a catalogue file; InputError with file:line for bad keys or values.

@@ -14,6 +14,7 @@
 #include "manikin/ik.hpp"
 #include "manikin/poses.hpp"
 #include "manikin/store.hpp"
+#include "mesh/mesh_io.hpp"
 
 // after Eigen: httplib pulls in <resolv.h>, whose _res macro breaks Eigen's headers
 #include <httplib.h>
@@ -290,6 +291,67 @@ TEST_F(GuiServer, EquipmentMovesTheCgByWhatTheLibraryComputes) {
   const json r = call("DELETE", "/api/manikins/" + id + "/equipment/container");  // the moved one
   EXPECT_EQ(r.at("mass").at("cg_m"), s.at("mass").at("cg_m"));
   EXPECT_TRUE(r.at("equipment").empty());
+}
+
+TEST_F(GuiServer, UploadsAUserMeshAsAnItemAndRefusesMalformedOnes) {
+  const json s = call("POST", "/api/manikins", {{"stature_m", 1.80}, {"mass_kg", 80}});
+  const std::string id = s.at("id");
+  // a closed ellipsoid written by the library, 3 kg on the upper torso's back
+  const fs::path stl = dir_ / "pod.stl";
+  fast::mesh::write_stl(stl, superellipsoid_mesh(Eigen::Vector3d(0.1, 0.15, 0.2), 2, 24, "pod"));
+  std::ifstream in(stl, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string q = "/api/manikins/" + id + "/equipment/upload?name=pod&mass_kg=3&segment=upper_torso&anchor=back";
+  const auto r = client_->Post(q, auth_, bytes, "application/octet-stream");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  const json u = json::parse(r->body);
+  EXPECT_EQ(u.at("equipment"), json::array({"pod"}));
+  EquipmentDef e;
+  e.name = "pod";
+  e.shape = "mesh";
+  e.file = stl.string();
+  e.mass_kg = 3;
+  e.segment = "upper_torso";
+  e.anchor = "back";
+  ManikinSpec spec = body_spec(1.80, 80, Sex::male);
+  spec.equipment = {e};
+  const ManikinModel m = ManikinModel::build(spec);
+  EXPECT_NEAR(u.at("mass").at("mass_kg").get<double>(), 83, 1e-9);
+  EXPECT_LT((v3(u.at("mass").at("cg_m")) - m.total().cg).norm(), 1e-9);
+  const fs::path kept = u.at("spec").at("equipment")[0].at("file").get<std::string>();
+  EXPECT_TRUE(fs::is_regular_file(kept)) << kept;
+  EXPECT_EQ(kept.parent_path(), fs::absolute(dir_ / "gui.db.meshes"));
+
+  // refused: garbage, an open surface, missing or bad parameters; nothing kept, nothing changed
+  const auto count = [&] {
+    return std::distance(fs::directory_iterator(kept.parent_path()), fs::directory_iterator{});
+  };
+  const auto files = count();
+  const auto garbage = client_->Post(q, auth_, "solid x\nfacet nonsense\n", "application/octet-stream");
+  EXPECT_EQ(garbage->status, 400) << garbage->body;
+  fast::mesh::TriangleMesh<fast::frame::Manikin> open;
+  open.vertices = {{0, 0, 0}, {0.1, 0, 0}, {0, 0.1, 0}};
+  open.triangles = {{0, 1, 2}};
+  open.tags = {0};
+  open.tag_names = {"open"};
+  fast::mesh::write_stl(dir_ / "open.stl", open);
+  std::ifstream oin(dir_ / "open.stl", std::ios::binary);
+  const std::string obytes((std::istreambuf_iterator<char>(oin)), std::istreambuf_iterator<char>());
+  const auto o = client_->Post(q, auth_, obytes, "application/octet-stream");
+  EXPECT_EQ(o->status, 400) << o->body;
+  EXPECT_NE(o->body.find("closed"), std::string::npos) << o->body;
+  for (const std::string bad :
+       {"?name=pod&segment=upper_torso", "?name=pod&mass_kg=-1&segment=upper_torso", "?name=pod&mass_kg=3&segment=tail",
+        "?name=../x&mass_kg=3&segment=head", "?name=pod&mass_kg=3&segment=head&anchor=inside",
+        "?name=pod&mass_kg=3&segment=head&format=dwg"}) {
+    const auto b =
+        client_->Post("/api/manikins/" + id + "/equipment/upload" + bad, auth_, bytes, "application/octet-stream");
+    EXPECT_EQ(b->status, 400) << bad << ": " << b->body;
+  }
+  EXPECT_EQ(count(), files);
+  EXPECT_EQ(call("GET", "/api/manikins/" + id).at("equipment"), json::array({"pod"}));
+  EXPECT_TRUE(saved().empty());
 }
 
 TEST_F(GuiServer, UndoAndRedoEdits) {
