@@ -127,9 +127,10 @@ function placeOverlays(s) {
   axes.geometry.computeBoundingSphere();
   skeleton.visible = $("show-skeleton").checked;
   axes.visible = $("show-axes").checked;
+  redraw();
 }
-$("show-skeleton").addEventListener("change", () => { skeleton.visible = $("show-skeleton").checked; });
-$("show-axes").addEventListener("change", () => { axes.visible = $("show-axes").checked; });
+$("show-skeleton").addEventListener("change", () => { skeleton.visible = $("show-skeleton").checked; redraw(); });
+$("show-axes").addEventListener("change", () => { axes.visible = $("show-axes").checked; redraw(); });
 
 let body = null;  // THREE.Mesh of the manikin
 let meshTags = null, vertexTag = null, tagNames = [];
@@ -150,6 +151,7 @@ function paint() {
     col.setXYZ(v, c.r, c.g, c.b);
   }
   col.needsUpdate = true;
+  redraw();
 }
 
 // The binary mesh (api.hpp: mesh_binary) into a coloured BufferGeometry.
@@ -183,6 +185,7 @@ function resize() {
   renderer.setSize(w, h);
   camera.aspect = w / Math.max(h, 1);
   camera.updateProjectionMatrix();
+  redraw();
 }
 window.addEventListener("resize", resize);
 
@@ -234,6 +237,7 @@ renderer.domElement.addEventListener("pointermove", (ev) => {
   pointer(ev);
   if (dragging) {
     raycaster.ray.intersectPlane(dragging.plane, dragging.handle.position);
+    redraw();
     return;
   }
   const hit = raycaster.intersectObject(body)[0];
@@ -245,8 +249,14 @@ renderer.domElement.addEventListener("pointermove", (ev) => {
   }
 });
 
+// Draw only when something changed (SwiftShader and laptops: no redraw loop at idle).
+let needsRender = true;
+const redraw = () => { needsRender = true; };
+controls.addEventListener("change", redraw);
 function animate() {
   requestAnimationFrame(animate);
+  if (!needsRender) return;
+  needsRender = false;
   renderer.render(scene, camera);
 }
 
@@ -278,6 +288,7 @@ function showState(s, force = false) {
   $("warnings").innerHTML = "";
   for (const w of m.warnings) $("warnings").appendChild(Object.assign(document.createElement("li"), { textContent: w }));
   cgMarker.position.set(...m.cg_m);
+  redraw();
   placeHandles(s.effectors_m);
   placeOverlays(s);
   $("attached").innerHTML = "";
