@@ -114,8 +114,12 @@ skeleton.renderOrder = 9;
 const axes = new THREE.LineSegments(new THREE.BufferGeometry(),
   new THREE.LineBasicMaterial({ vertexColors: true, depthTest: false }));
 axes.renderOrder = 9;
-skeleton.frustumCulled = axes.frustumCulled = false;  // their geometry is replaced on every state
-scene.add(skeleton, axes);
+const jointAxes = new THREE.LineSegments(new THREE.BufferGeometry(),
+  new THREE.LineBasicMaterial({ vertexColors: true, depthTest: false }));
+jointAxes.renderOrder = 9;
+skeleton.frustumCulled = axes.frustumCulled = jointAxes.frustumCulled = false;  // geometry replaced on every state
+scene.add(skeleton, axes, jointAxes);
+const dofColours = [[0.85, 0.1, 0.1], [0.1, 0.6, 0.1], [0.1, 0.2, 0.9]];
 function placeOverlays(s) {
   skeleton.geometry.setAttribute("position",
     new THREE.Float32BufferAttribute(s.skeleton_m.flatMap((b) => [...b.from_m, ...b.to_m]), 3));
@@ -123,6 +127,16 @@ function placeOverlays(s) {
   axes.geometry.setAttribute("position", new THREE.Float32BufferAttribute(
     s.principal_axes_manikin.flatMap((a) => [c[0] - L * a[0], c[1] - L * a[1], c[2] - L * a[2], c[0] + L * a[0], c[1] + L * a[1], c[2] + L * a[2]]), 3));
   axes.geometry.setAttribute("color", new THREE.Float32BufferAttribute([1, 0, 0, 1, 0, 0, 0, 0.6, 0, 0, 0.6, 0, 0, 0, 1, 0, 0, 1], 3));
+  // each DOF's rotation axis at its joint centre (the child's end of the bone): first red, then green, blue
+  const jp = [], jc = [];
+  for (const b of s.skeleton_m)
+    Object.values(b.axes).forEach((a, k) => {
+      jp.push(...b.to_m, b.to_m[0] + 0.09 * a[0], b.to_m[1] + 0.09 * a[1], b.to_m[2] + 0.09 * a[2]);
+      jc.push(...dofColours[k % 3], ...dofColours[k % 3]);
+    });
+  jointAxes.geometry.setAttribute("position", new THREE.Float32BufferAttribute(jp, 3));
+  jointAxes.geometry.setAttribute("color", new THREE.Float32BufferAttribute(jc, 3));
+  jointAxes.visible = $("show-joint-axes").checked;
   skeleton.geometry.computeBoundingSphere();
   axes.geometry.computeBoundingSphere();
   skeleton.visible = $("show-skeleton").checked;
@@ -131,6 +145,7 @@ function placeOverlays(s) {
 }
 $("show-skeleton").addEventListener("change", () => { skeleton.visible = $("show-skeleton").checked; redraw(); });
 $("show-axes").addEventListener("change", () => { axes.visible = $("show-axes").checked; redraw(); });
+$("show-joint-axes").addEventListener("change", () => { jointAxes.visible = $("show-joint-axes").checked; redraw(); });
 
 let body = null;  // THREE.Mesh of the manikin
 let meshTags = null, vertexTag = null, tagNames = [];
@@ -475,6 +490,7 @@ document.addEventListener("keydown", (ev) => {
   else if (k === "3") setView("top");
   else if (k === "k") toggle("show-skeleton");
   else if (k === "a") toggle("show-axes");
+  else if (k === "j") toggle("show-joint-axes");
   else if (ev.key === "?") $("panel-help").open = !$("panel-help").open;
 });
 

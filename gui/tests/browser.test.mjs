@@ -221,6 +221,7 @@ try {
   const bodyOnly = await coverage(page, 0.2, 0.05, 0.8, 0.95);
   await page.check("#show-skeleton");
   await page.check("#show-axes");
+  await page.check("#show-joint-axes");
   await page.waitForTimeout(300);
   await page.screenshot({ path: join(outDir, "gui_skeleton.png") });
   const darkAfter = await page.evaluate(() => {
@@ -236,6 +237,7 @@ try {
   check(darkAfter > 200 && bodyOnly > 0.1, `skeleton drawn (${darkAfter} dark pixels)`);
   await page.uncheck("#show-skeleton");
   await page.uncheck("#show-axes");
+  await page.uncheck("#show-joint-axes");
   await page.waitForTimeout(200);
   // hover: the segment under the pointer is named and drawn in the highlight colour
   const box = await page.locator("#view canvas").boundingBox();

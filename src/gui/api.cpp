@@ -233,11 +233,23 @@ json Api::state(const std::string& id, const Working& w) const {
   // the skeleton: a bone from the centre of each joint to that of its child segment's joints
   const auto& poses = w.model->segment_poses();
   json bones = json::array();
-  for (const auto& j : joint_table())
-    if (j.parent >= 0)
-      bones.push_back({{"joint", j.name},
-                       {"from_m", vec(poses[static_cast<std::size_t>(j.parent)].joint_posed)},
-                       {"to_m", vec(poses[static_cast<std::size_t>(j.child)].joint_posed)}});
+  const JointAngles& angles = w.model->angles_deg();
+  for (const auto& j : joint_table()) {
+    if (j.parent < 0) continue;
+    // each DOF's axis, posed: the parent's rotation, then the joint's earlier elementary rotations
+    const Eigen::Matrix3d parent = poses[static_cast<std::size_t>(j.parent)].rotation;
+    JointAngles earlier;
+    json dof_axes = json::object();
+    for (const auto& d : j.dofs) {
+      dof_axes[d.name] = vec(parent * joint_rotation(j, earlier) * d.axis);
+      const auto it = angles.find(j.name + "." + d.name);
+      if (it != angles.end()) earlier[it->first] = it->second;
+    }
+    bones.push_back({{"joint", j.name},
+                     {"from_m", vec(poses[static_cast<std::size_t>(j.parent)].joint_posed)},
+                     {"to_m", vec(poses[static_cast<std::size_t>(j.child)].joint_posed)},
+                     {"axes", dof_axes}});
+  }
   // principal axes of inertia, body axes → manikin frame (ascending moments)
   const Eigen::Matrix3d to_manikin = w.model->to_body().rotation.matrix().transpose();
   const Eigen::Matrix3d axes = to_manikin * mesh::principal_axes(w.model->total_body().inertia_cg).axes;

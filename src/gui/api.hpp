@@ -132,9 +132,9 @@ class Api {
   // An edit (`record`) puts the old specification on the undo stack and clears the redo stack.
   nlohmann::json commit(const std::string& id, manikin::ManikinSpec spec, bool record = true);
   // {id, name, spec (spec_json.hpp), equipment (instance names), angles_deg (resolved), mesh_bounds_m
-  // [lo, hi], effectors_m {effector: position}, skeleton_m [{joint, from_m, to_m}] (bones between joint
-  // centres), principal_axes_manikin (3 unit vectors, ascending moments), undo and redo (steps
-  // available), mass (report_json)}.
+  // [lo, hi], effectors_m {effector: position}, skeleton_m [{joint, from_m, to_m, axes}] (bones between joint
+  // centres; axes: each DOF's unit rotation axis, posed, manikin frame), principal_axes_manikin (3 unit vectors,
+  // ascending moments), undo and redo (steps available), mass (report_json)}.
   nlohmann::json state(const std::string& id, const Working& w) const;
   std::string new_id();
 

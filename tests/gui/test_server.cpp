@@ -210,6 +210,22 @@ TEST_F(GuiServer, PosesAndRefusesAnAngleBeyondItsLimit) {
   EXPECT_EQ(box.at("angles_deg").get<JointAngles>(), m.angles_deg());
   EXPECT_LT((v3(box.at("mass").at("cg_m")) - m.total().cg).norm(), 1e-12);
   const json bent = call("PUT", "/api/manikins/" + id + "/pose", {{"angles_deg", {{"elbow_r.flexion_deg", 90}}}});
+  // a joint axis: rotating the child about it by a small angle moves the child's joint as the library's FK does
+  for (const auto& b : bent.at("skeleton_m")) {
+    if (b.at("joint") != "shoulder_r") continue;
+    const JointDef& sh = joint_by_name("shoulder_r");
+    ManikinSpec moved = spec;
+    moved.angles_deg = bent.at("angles_deg").get<JointAngles>();
+    const ManikinModel m0 = ManikinModel::build(moved);
+    const std::string key = "shoulder_r." + sh.dofs.back().name;  // the last DOF: rotation after the others
+    moved.angles_deg[key] += 1e-4 * 180 / M_PI;
+    const ManikinModel m1 = ManikinModel::build(moved);
+    const Eigen::Vector3d c = m0.segment_poses()[static_cast<std::size_t>(sh.child)].joint_posed;
+    const Eigen::Vector3d p0 = m0.segment_poses()[lower_arm_r].joint_posed;
+    const Eigen::Vector3d p1 = m1.segment_poses()[lower_arm_r].joint_posed;
+    const Eigen::Vector3d axis = v3(b.at("axes").at(sh.dofs.back().name));
+    EXPECT_LT(((p1 - p0) - 1e-4 * axis.cross(p0 - c)).norm(), 1e-7);
+  }
   EXPECT_DOUBLE_EQ(bent.at("angles_deg").at("elbow_r.flexion_deg").get<double>(), 90);
   // beyond the limit (0-150 deg): 400 naming the joint and the limit, the pose unchanged
   const std::string e =
