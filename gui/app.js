@@ -1,0 +1,532 @@
+// Front end of `fast gui`: panels that send inputs to the server's JSON API and draw what comes back.
+// The server owns every number (shape, pose, IK, mass properties); this file only displays them.
+// Frames: the manikin frame of the library (metres; x forward, y left, z up) is the scene's frame.
+
+import * as THREE from "three";
+import { OrbitControls } from "three/addons/controls/OrbitControls.js";
+
+const token = new URLSearchParams(location.search).get("token") || "";
+const $ = (id) => document.getElementById(id);
+let info = null;     // GET /api/info
+let current = null;  // state of the working manikin (api.hpp: Api::state)
+let pending = 0;     // requests in flight (the browser test waits for 0)
+
+// ---- server calls -------------------------------------------------------------------------------
+
+async function api(method, path, body) {
+  pending++;
+  document.body.dataset.busy = "1";
+  try {
+    const raw = body instanceof ArrayBuffer;  // a file's bytes (mesh upload), else JSON
+    const res = await fetch(path, {
+      method,
+      headers: { "X-Fast-Token": token, ...(body === undefined ? {} : { "Content-Type": raw ? "application/octet-stream" : "application/json" }) },
+      body: body === undefined ? undefined : raw ? body : JSON.stringify(body),
+    });
+    if (!res.ok) {
+      let msg = `${res.status} ${res.statusText}`;
+      try { msg = (await res.json()).error || msg; } catch (_) { /* not JSON */ }
+      throw new Error(msg);
+    }
+    return path.includes("format=bin") ? await res.arrayBuffer() : await res.json();
+  } finally {
+    if (--pending === 0) document.body.dataset.busy = "0";
+  }
+}
+
+// Show a server error next to the field that caused it (key = data-for), or clear it.
+function fieldError(key, err) {
+  const el = document.querySelector(`.err[data-for="${key}"]`);
+  if (el) el.textContent = err ? err.message || String(err) : "";
+  if (err) $("status").textContent = "error: " + (err.message || err);
+}
+
+// Run an edit after those before it (in the order the user made them); its error goes next to
+// `key`, a new state redraws everything.
+let queue = Promise.resolve();
+function edit(key, work) {
+  pending++;  // busy from the moment the edit is queued (the browser test waits for idle)
+  document.body.dataset.busy = "1";
+  queue = queue.then(() => runEdit(key, work)).finally(() => {
+    if (--pending === 0) document.body.dataset.busy = "0";
+  });
+  return queue;
+}
+async function runEdit(key, work) {
+  fieldError(key, null);
+  try {
+    const s = await work();
+    if (s && s.id) await setState(s);
+    $("status").textContent = "ready";
+  } catch (e) {
+    fieldError(key, e);
+    if (current) showState(current, true);  // the fields go back to the server's values
+  }
+}
+
+// ---- the 3-D view -------------------------------------------------------------------------------
+
+const view = $("view");
+const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+renderer.setPixelRatio(window.devicePixelRatio);
+renderer.setClearColor(0xeef1f5);
+view.appendChild(renderer.domElement);
+const scene = new THREE.Scene();
+const camera = new THREE.PerspectiveCamera(35, 1, 0.01, 100);
+camera.up.set(0, 0, 1);
+camera.position.set(5, -2, 1.2);
+const controls = new OrbitControls(camera, renderer.domElement);
+controls.target.set(0, 0, 0.9);
+scene.add(new THREE.HemisphereLight(0xffffff, 0x667788, 2.0));
+const sun = new THREE.DirectionalLight(0xffffff, 1.5);
+sun.position.set(3, -2, 5);
+scene.add(sun);
+const grid = new THREE.GridHelper(4, 20, 0x99a, 0xccd);
+grid.rotation.x = Math.PI / 2;  // the floor is the manikin frame's x-y plane
+scene.add(grid);
+const cgMarker = new THREE.Mesh(new THREE.SphereGeometry(0.03, 20, 12),
+  new THREE.MeshBasicMaterial({ color: 0xd01010, depthTest: false }));
+cgMarker.renderOrder = 10;
+scene.add(cgMarker);
+
+// IK handles: one sphere per effector at the position the server reports; drag one and release:
+// the server's IK solver moves the chain toward it (nearest reachable pose, residual shown).
+const handles = {};
+const handleGroup = new THREE.Group();
+scene.add(handleGroup);
+function placeHandles(effectors) {
+  for (const [name, p] of Object.entries(effectors)) {
+    if (!handles[name]) {
+      handles[name] = new THREE.Mesh(new THREE.SphereGeometry(0.035, 16, 10),
+        new THREE.MeshBasicMaterial({ color: 0x10a050, transparent: true, opacity: 0.75, depthTest: false }));
+      handles[name].renderOrder = 11;
+      handles[name].userData.effector = name;
+      handleGroup.add(handles[name]);
+    }
+    handles[name].position.set(...p);
+  }
+}
+
+// The skeleton (bones between joint centres) and the principal axes of inertia at the cg, on demand.
+const skeleton = new THREE.LineSegments(new THREE.BufferGeometry(),
+  new THREE.LineBasicMaterial({ color: 0x202020, depthTest: false }));
+skeleton.renderOrder = 9;
+const axes = new THREE.LineSegments(new THREE.BufferGeometry(),
+  new THREE.LineBasicMaterial({ vertexColors: true, depthTest: false }));
+axes.renderOrder = 9;
+const jointAxes = new THREE.LineSegments(new THREE.BufferGeometry(),
+  new THREE.LineBasicMaterial({ vertexColors: true, depthTest: false }));
+jointAxes.renderOrder = 9;
+skeleton.frustumCulled = axes.frustumCulled = jointAxes.frustumCulled = false;  // geometry replaced on every state
+scene.add(skeleton, axes, jointAxes);
+const dofColours = [[0.85, 0.1, 0.1], [0.1, 0.6, 0.1], [0.1, 0.2, 0.9]];
+function placeOverlays(s) {
+  skeleton.geometry.setAttribute("position",
+    new THREE.Float32BufferAttribute(s.skeleton_m.flatMap((b) => [...b.from_m, ...b.to_m]), 3));
+  const c = s.mass.cg_m, L = 0.45;
+  axes.geometry.setAttribute("position", new THREE.Float32BufferAttribute(
+    s.principal_axes_manikin.flatMap((a) => [c[0] - L * a[0], c[1] - L * a[1], c[2] - L * a[2], c[0] + L * a[0], c[1] + L * a[1], c[2] + L * a[2]]), 3));
+  axes.geometry.setAttribute("color", new THREE.Float32BufferAttribute([1, 0, 0, 1, 0, 0, 0, 0.6, 0, 0, 0.6, 0, 0, 0, 1, 0, 0, 1], 3));
+  // each DOF's rotation axis at its joint centre (the child's end of the bone): first red, then green, blue
+  const jp = [], jc = [];
+  for (const b of s.skeleton_m)
+    Object.values(b.axes).forEach((a, k) => {
+      jp.push(...b.to_m, b.to_m[0] + 0.09 * a[0], b.to_m[1] + 0.09 * a[1], b.to_m[2] + 0.09 * a[2]);
+      jc.push(...dofColours[k % 3], ...dofColours[k % 3]);
+    });
+  jointAxes.geometry.setAttribute("position", new THREE.Float32BufferAttribute(jp, 3));
+  jointAxes.geometry.setAttribute("color", new THREE.Float32BufferAttribute(jc, 3));
+  jointAxes.visible = $("show-joint-axes").checked;
+  skeleton.geometry.computeBoundingSphere();
+  axes.geometry.computeBoundingSphere();
+  skeleton.visible = $("show-skeleton").checked;
+  axes.visible = $("show-axes").checked;
+  redraw();
+}
+$("show-skeleton").addEventListener("change", () => { skeleton.visible = $("show-skeleton").checked; redraw(); });
+$("show-axes").addEventListener("change", () => { axes.visible = $("show-axes").checked; redraw(); });
+$("show-joint-axes").addEventListener("change", () => { jointAxes.visible = $("show-joint-axes").checked; redraw(); });
+
+let body = null;  // THREE.Mesh of the manikin
+let meshTags = null, vertexTag = null, tagNames = [];
+let hovered = -1;
+
+// A distinct colour per tag: segments warm/neutral, items blue, joint fillers grey.
+function tagColour(name, i) {
+  if (name.startsWith("joint_")) return new THREE.Color(0xb0a89e);
+  if (!info || !info.segments.includes(name)) return new THREE.Color(0x3a6fd8);
+  return new THREE.Color().setHSL((0.05 + 0.09 * (i % 7)) % 1, 0.45, 0.62);
+}
+
+function paint() {
+  const col = body.geometry.attributes.color;
+  for (let v = 0; v < vertexTag.length; v++) {
+    const t = vertexTag[v];
+    const c = t === hovered ? new THREE.Color(0xffd400) : tagColour(tagNames[t], t);
+    col.setXYZ(v, c.r, c.g, c.b);
+  }
+  col.needsUpdate = true;
+  redraw();
+}
+
+// The binary mesh (api.hpp: mesh_binary) into a coloured BufferGeometry.
+function buildMesh(buf) {
+  const head = new DataView(buf);
+  const hlen = head.getUint32(8, true);
+  const header = JSON.parse(new TextDecoder().decode(new Uint8Array(buf, 12, hlen)));
+  let off = Math.ceil((12 + hlen) / 4) * 4;
+  const nv = header.vertices, nt = header.triangles;
+  const positions = new Float32Array(buf, off, 3 * nv); off += 12 * nv;
+  const indices = new Uint32Array(buf, off, 3 * nt); off += 12 * nt;
+  meshTags = new Uint32Array(buf, off, nt);
+  tagNames = header.tag_names;
+  vertexTag = new Uint32Array(nv);
+  for (let t = 0; t < nt; t++) for (let k = 0; k < 3; k++) vertexTag[indices[3 * t + k]] = meshTags[t];
+  const g = new THREE.BufferGeometry();
+  g.setAttribute("position", new THREE.BufferAttribute(positions, 3));
+  g.setAttribute("color", new THREE.BufferAttribute(new Float32Array(3 * nv), 3));
+  g.setIndex(new THREE.BufferAttribute(indices, 1));
+  g.computeVertexNormals();
+  g.computeBoundingBox();
+  if (body) { scene.remove(body); body.geometry.dispose(); }
+  body = new THREE.Mesh(g, new THREE.MeshStandardMaterial({ vertexColors: true, roughness: 0.8 }));
+  scene.add(body);
+  hovered = -1;
+  paint();
+}
+
+function resize() {
+  const w = view.clientWidth, h = view.clientHeight;
+  renderer.setSize(w, h);
+  camera.aspect = w / Math.max(h, 1);
+  camera.updateProjectionMatrix();
+  redraw();
+}
+window.addEventListener("resize", resize);
+
+// Front (from +x), side (from −y: x forward to the right), top (from +z).
+function setView(which) {
+  const box = body ? body.geometry.boundingBox : new THREE.Box3(new THREE.Vector3(-0.3, -0.3, 0), new THREE.Vector3(0.3, 0.3, 1.8));
+  const c = box.getCenter(new THREE.Vector3());
+  const d = 2.4 * Math.max(box.max.z - box.min.z, box.max.x - box.min.x, 0.5) / (2 * Math.tan((camera.fov * Math.PI) / 360));
+  const dir = { front: [1, 0, 0], side: [0, -1, 0], top: [-1e-3, 0, 1] }[which];
+  camera.position.set(c.x + d * dir[0] * 0.5, c.y + d * dir[1] * 0.5, c.z + d * dir[2] * 0.5);
+  controls.target.copy(c);
+  controls.update();
+}
+document.querySelectorAll("[data-view]").forEach((b) => b.addEventListener("click", () => setView(b.dataset.view)));
+
+const raycaster = new THREE.Raycaster();
+function pointer(ev) {
+  const r = renderer.domElement.getBoundingClientRect();
+  raycaster.setFromCamera(new THREE.Vector2(((ev.clientX - r.left) / r.width) * 2 - 1, -((ev.clientY - r.top) / r.height) * 2 + 1), camera);
+}
+let dragging = null;  // {handle, plane}
+renderer.domElement.addEventListener("pointerdown", (ev) => {
+  pointer(ev);
+  const hit = raycaster.intersectObjects(handleGroup.children)[0];
+  if (!hit || !current) return;
+  const normal = camera.getWorldDirection(new THREE.Vector3());
+  dragging = { handle: hit.object, plane: new THREE.Plane().setFromNormalAndCoplanarPoint(normal, hit.object.position) };
+  controls.enabled = false;
+  renderer.domElement.setPointerCapture(ev.pointerId);
+});
+renderer.domElement.addEventListener("pointerup", (ev) => {
+  if (!dragging) return;
+  const { handle } = dragging;
+  dragging = null;
+  controls.enabled = true;
+  renderer.domElement.releasePointerCapture(ev.pointerId);
+  const e = handle.userData.effector;
+  $("effector").value = e;
+  ["tx", "ty", "tz"].forEach((k, i) => { $(k).value = handle.position.getComponent(i).toFixed(4); });
+  edit("reach", async () => {
+    const s = await api("POST", `/api/manikins/${current.id}/reach`,
+      { effector: e, target_m: handle.position.toArray(), clamp: true });
+    $("residual").textContent = s.ik.residual_m.toExponential(2);
+    return s;
+  });
+});
+renderer.domElement.addEventListener("pointermove", (ev) => {
+  if (!body) return;
+  pointer(ev);
+  if (dragging) {
+    raycaster.ray.intersectPlane(dragging.plane, dragging.handle.position);
+    redraw();
+    return;
+  }
+  const hit = raycaster.intersectObject(body)[0];
+  const t = hit ? meshTags[hit.faceIndex] : -1;
+  if (t !== hovered) {
+    hovered = t;
+    $("hover").textContent = t >= 0 ? tagNames[t] : "";
+    paint();
+  }
+});
+
+// Draw only when something changed (SwiftShader and laptops: no redraw loop at idle).
+let needsRender = true;
+const redraw = () => { needsRender = true; };
+controls.addEventListener("change", redraw);
+function animate() {
+  requestAnimationFrame(animate);
+  if (!needsRender) return;
+  needsRender = false;
+  renderer.render(scene, camera);
+}
+
+// ---- panels -------------------------------------------------------------------------------------
+
+const fmt = (x, n = 4) => Number(x).toFixed(n);
+
+// A field takes the server's value unless the user is typing in it (`force`: after a refused edit).
+let forceFields = false;
+function setField(el, v) {
+  if (forceFields || el !== document.activeElement) el.value = v;
+}
+
+function showState(s, force = false) {
+  forceFields = force;
+  const sp = s.spec;
+  setField($("sex"), sp.sex);
+  setField($("stature"), sp.stature_m.toFixed(3));
+  setField($("stature-num"), sp.stature_m.toFixed(3));
+  setField($("mass"), sp.mass_kg.toFixed(1));
+  setField($("mass-num"), sp.mass_kg.toFixed(1));
+  setField($("pose"), sp.pose);
+  for (const el of document.querySelectorAll("#joints input[data-key]")) setField(el, s.angles_deg[el.dataset.key] ?? 0);
+  const m = s.mass;
+  $("m-mass").textContent = fmt(m.mass_kg, 3);
+  $("m-cg").textContent = m.cg_m.map((x) => fmt(x)).join(", ");
+  $("m-principal").textContent = m.principal_moments_kg_m2.map((x) => fmt(x, 3)).join(", ");
+  $("m-inertia").innerHTML = m.inertia_kg_m2.map((r) => `<tr>${r.map((x) => `<td>${fmt(x)}</td>`).join("")}</tr>`).join("");
+  $("warnings").innerHTML = "";
+  for (const w of m.warnings) $("warnings").appendChild(Object.assign(document.createElement("li"), { textContent: w }));
+  cgMarker.position.set(...m.cg_m);
+  redraw();
+  placeHandles(s.effectors_m);
+  placeOverlays(s);
+  $("attached").innerHTML = "";
+  s.equipment.forEach((name, i) => {
+    const item = s.spec.equipment[i];
+    const li = document.createElement("li");
+    li.dataset.item = name;
+    li.append(name + " ");
+    const b = Object.assign(document.createElement("button"), { textContent: "remove" });
+    b.dataset.item = name;
+    b.addEventListener("click", () => edit(`place-${name}`, () => api("DELETE", `/api/manikins/${current.id}/equipment/${encodeURIComponent(name)}`)));
+    li.appendChild(b);
+    // placement on the body: offset (m, standing manikin axes) and rotation (deg about x, y, z)
+    const row = document.createElement("div");
+    row.className = "row";
+    const fields = (key, values, step, unit) => {
+      const inputs = values.map((v) => Object.assign(document.createElement("input"), { type: "number", step, value: v }));
+      inputs.forEach((el, k) => { el.dataset.place = `${key}.${k}`; });
+      row.append(Object.assign(document.createElement("span"), { className: "unit", textContent: key.replace(/_(m|deg)$/, "") }),
+        ...inputs, Object.assign(document.createElement("span"), { className: "unit", textContent: unit }));
+      return inputs;
+    };
+    const offset = fields("offset_m", item.offset_m, 0.01, "m");
+    const rotation = fields("rotation_deg", item.rotation_deg, 5, "deg");
+    const err = Object.assign(document.createElement("span"), { className: "err" });
+    err.dataset.for = `place-${name}`;
+    row.appendChild(err);
+    const send = () => {
+      const body = { offset_m: offset.map((el) => Number(el.value)), rotation_deg: rotation.map((el) => Number(el.value)) };
+      const now = current.spec.equipment[i];
+      if (JSON.stringify([now.offset_m, now.rotation_deg]) === JSON.stringify([body.offset_m, body.rotation_deg])) return;  // no change
+      edit(`place-${name}`, () => api("PUT", `/api/manikins/${current.id}/equipment/${encodeURIComponent(name)}`, body));
+    };
+    [...offset, ...rotation].forEach((el) => el.addEventListener("change", send));
+    li.appendChild(row);
+    $("attached").appendChild(li);
+  });
+  if (s.name && !$("save-name").value) $("save-name").value = s.name;
+  $("undo").disabled = !s.undo;
+  $("redo").disabled = !s.redo;
+  updateExportLink();
+  forceFields = false;
+}
+
+async function setState(s) {
+  const first = !body;
+  current = s;
+  sessionStorage.setItem("fast-gui-id", s.id);
+  showState(s);
+  buildMesh(await api("GET", `/api/manikins/${s.id}/mesh?format=bin`));
+  if (first) setView("front");
+}
+
+function updateExportLink() {
+  if (!current) return;
+  const q = new URLSearchParams({ format: $("export-format").value, frame: $("export-frame").value,
+    surface: $("export-surface").value, token });
+  $("export").href = `/api/manikins/${current.id}/export?${q}`;
+}
+["export-format", "export-frame", "export-surface"].forEach((id) => $(id).addEventListener("change", updateExportLink));
+
+function bodyEdit(key, payload) {
+  if (current && !("preset" in payload) && Object.entries(payload).every(([k, v]) => current.spec[k] === v)) return;  // no change
+  edit(key, () => api("PUT", `/api/manikins/${current.id}/body`, payload));
+}
+$("sex").addEventListener("change", () => bodyEdit("sex", { sex: $("sex").value }));
+for (const [slider, num, key, field] of [["stature", "stature-num", "stature", "stature_m"], ["mass", "mass-num", "mass", "mass_kg"]]) {
+  $(slider).addEventListener("input", () => { $(num).value = $(slider).value; });
+  $(slider).addEventListener("change", () => bodyEdit(key, { [field]: Number($(slider).value) }));
+  $(num).addEventListener("change", () => bodyEdit(key, { [field]: Number($(num).value) }));
+}
+$("new").addEventListener("click", () => edit("stature", async () => {
+  const s = await api("POST", "/api/manikins", { stature_m: Number($("stature-num").value), mass_kg: Number($("mass-num").value), sex: $("sex").value });
+  if (current) api("DELETE", `/api/manikins/${current.id}`).catch(() => {});
+  $("save-name").value = "";
+  return s;
+}));
+
+function buildPanels() {
+  for (const p of [5, 50, 95]) {
+    const b = Object.assign(document.createElement("button"), { textContent: `P${p}` });
+    b.dataset.preset = p;
+    b.title = `${p}th percentile stature and mass of the survey, for the selected sex`;
+    b.addEventListener("click", () => bodyEdit("preset", { preset: p, sex: $("sex").value }));
+    $("presets").appendChild(b);
+  }
+  for (const name of info.poses) $("pose").appendChild(new Option(name, name));
+  $("pose").addEventListener("change", () => edit("pose", () => api("PUT", `/api/manikins/${current.id}/pose`, { pose: $("pose").value })));
+  for (const e of info.effectors) $("effector").appendChild(new Option(e, e));
+  $("reach").addEventListener("click", () => edit("reach", async () => {
+    const s = await api("POST", `/api/manikins/${current.id}/reach`,
+      { effector: $("effector").value, target_m: ["tx", "ty", "tz"].map((k) => Number($(k).value)) });
+    $("residual").textContent = s.ik.residual_m.toExponential(2);
+    return s;
+  }));
+  for (const j of info.joints) {
+    const d = document.createElement("details");
+    d.dataset.joint = j.name;
+    d.appendChild(Object.assign(document.createElement("summary"), { textContent: j.name }));
+    for (const dof of j.dofs) {
+      const key = `${j.name}.${dof.name}`;
+      const row = document.createElement("div");
+      row.className = "row";
+      const slider = Object.assign(document.createElement("input"), { type: "range", min: dof.min_deg, max: dof.max_deg, step: 1 });
+      const num = Object.assign(document.createElement("input"), { type: "number", step: 1 });
+      slider.dataset.key = num.dataset.key = key;
+      const err = Object.assign(document.createElement("span"), { className: "err" });
+      err.dataset.for = key;
+      row.append(Object.assign(document.createElement("label"), { textContent: `${dof.name.replace(/_deg$/, "")} [${dof.min_deg}, ${dof.max_deg}]` }),
+        slider, num, Object.assign(document.createElement("span"), { className: "unit", textContent: "deg" }), err);
+      slider.addEventListener("input", () => { num.value = slider.value; });
+      const send = (v) => edit(key, () => api("PUT", `/api/manikins/${current.id}/pose`, { angles_deg: { [key]: Number(v) } }));
+      slider.addEventListener("change", () => send(slider.value));
+      num.addEventListener("change", () => send(num.value));
+      d.appendChild(row);
+    }
+    $("joints").appendChild(d);
+  }
+  for (const e of info.equipment) $("item").appendChild(new Option(`${e.name} (${e.mass_kg} kg)`, e.name));
+  for (const seg of info.segments) $("upload-segment").appendChild(new Option(seg, seg));
+  $("upload-segment").value = "upper_torso";
+  for (const a of info.anchors) $("upload-anchor").appendChild(new Option(a, a));
+  $("upload").addEventListener("click", () => edit("upload", async () => {
+    const file = $("upload-file").files[0];
+    if (!file) throw new Error("choose an STL or OBJ file first");
+    const format = file.name.toLowerCase().endsWith(".obj") ? "obj" : "stl";
+    const q = new URLSearchParams({ name: $("upload-name").value || file.name.replace(/\.[^.]*$/, "").replace(/[^A-Za-z0-9._-]/g, "_"),
+      mass_kg: $("upload-mass").value, mesh_scale: $("upload-scale").value, segment: $("upload-segment").value,
+      anchor: $("upload-anchor").value, format });
+    return api("POST", `/api/manikins/${current.id}/equipment/upload?${q}`, await file.arrayBuffer());
+  }));
+  $("add-item").addEventListener("click", () => edit("item", () => api("POST", `/api/manikins/${current.id}/equipment`, { item: $("item").value })));
+  $("save").addEventListener("click", () => edit("save", async () => {
+    const s = await api("POST", "/api/db/save", { id: current.id, name: $("save-name").value, replace: $("replace").checked });
+    await refreshList();
+    return s;
+  }));
+}
+
+async function refreshList() {
+  const rows = await api("GET", "/api/db");
+  const ul = $("saved");
+  ul.innerHTML = "";
+  for (const r of rows) {
+    const li = document.createElement("li");
+    li.dataset.name = r.name;
+    li.append(`${r.name}: ${r.sex}, ${r.stature_m.toFixed(3)} m, ${r.mass_kg.toFixed(1)} kg, ${r.pose}, ${r.equipment_items} item(s) `);
+    const button = (label, fn) => {
+      const b = Object.assign(document.createElement("button"), { textContent: label });
+      b.dataset.action = label;
+      b.addEventListener("click", fn);
+      li.appendChild(b);
+    };
+    button("load", () => edit("db", async () => {
+      const s = await api("POST", "/api/db/load", { name: r.name });
+      if (current) api("DELETE", `/api/manikins/${current.id}`).catch(() => {});
+      $("save-name").value = r.name;
+      return s;
+    }));
+    button("rename", () => edit("db", async () => {
+      await api("POST", "/api/db/rename", { from: r.name, to: $("save-name").value });
+      await refreshList();
+    }));
+    button("delete", () => edit("db", async () => { await api("DELETE", `/api/db/${encodeURIComponent(r.name)}`); await refreshList(); }));
+    ul.appendChild(li);
+  }
+}
+
+// ---- undo, redo, keyboard ----------------------------------------------------------------------
+
+const undo = () => current && edit("db", () => api("POST", `/api/manikins/${current.id}/undo`));
+const redo = () => current && edit("db", () => api("POST", `/api/manikins/${current.id}/redo`));
+$("undo").addEventListener("click", undo);
+$("redo").addEventListener("click", redo);
+document.addEventListener("keydown", (ev) => {
+  if (ev.target.closest("input, select, textarea")) return;  // typing in a field
+  const k = ev.key.toLowerCase();
+  if ((ev.ctrlKey || ev.metaKey) && k === "z") { ev.preventDefault(); (ev.shiftKey ? redo : undo)(); return; }
+  if ((ev.ctrlKey || ev.metaKey) && k === "y") { ev.preventDefault(); redo(); return; }
+  if (ev.ctrlKey || ev.metaKey || ev.altKey) return;
+  const toggle = (id) => { $(id).checked = !$(id).checked; $(id).dispatchEvent(new Event("change")); };
+  if (k === "1") setView("front");
+  else if (k === "2") setView("side");
+  else if (k === "3") setView("top");
+  else if (k === "k") toggle("show-skeleton");
+  else if (k === "a") toggle("show-axes");
+  else if (k === "j") toggle("show-joint-axes");
+  else if (ev.key === "?") $("panel-help").open = !$("panel-help").open;
+});
+
+// ---- start --------------------------------------------------------------------------------------
+
+async function start() {
+  resize();
+  animate();
+  try {
+    info = await api("GET", "/api/info");
+  } catch (e) {
+    $("status").textContent = "error: " + e.message;
+    return;
+  }
+  buildPanels();
+  await refreshList().catch((e) => fieldError("db", e));
+  // the manikin of this tab before a reload, else the survey's median man
+  const id = sessionStorage.getItem("fast-gui-id");
+  let s = null;
+  if (id) s = await api("GET", `/api/manikins/${id}`).catch(() => null);
+  if (!s) s = await api("POST", "/api/manikins", { preset: 50, sex: "male" });
+  await setState(s);
+  $("status").textContent = "ready";
+  document.body.dataset.ready = "1";
+}
+
+// For the browser test: the server state and the drawn mesh, read only.
+window.fastGui = {
+  state: () => current,
+  meshHeight: () => (body ? body.geometry.boundingBox.max.z - body.geometry.boundingBox.min.z : 0),
+  triangles: () => (meshTags ? meshTags.length : 0),
+  cgMarker: () => cgMarker.position.toArray(),
+  // a handle's position on the screen, pixels in the page (for dragging it)
+  handleOnScreen: (name) => {
+    const p = handles[name].position.clone().project(camera), r = renderer.domElement.getBoundingClientRect();
+    return [r.left + ((p.x + 1) / 2) * r.width, r.top + ((1 - p.y) / 2) * r.height];
+  },
+};
+start();
