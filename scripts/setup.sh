@@ -17,10 +17,11 @@ packages=(
   libcgal-dev libgmp-dev libmpfr-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
-  libcpp-httplib-dev nodejs chromium
+  libcpp-httplib-dev nodejs
 )
-# for the tests only (FAST_TARGETS=all, as scripts/test.sh asks): a single-node Slurm cluster and an sshd
-if [ "${FAST_TARGETS:-}" = all ]; then packages+=(slurm-wlm munge openssh-server openssh-client rsync); fi
+# for the tests only (FAST_TARGETS=all, as scripts/test.sh asks): a single-node Slurm cluster, an sshd,
+# the browser of the GUI test
+if [ "${FAST_TARGETS:-}" = all ]; then packages+=(slurm-wlm munge openssh-server openssh-client rsync chromium); fi
 
 missing=()
 for p in "${packages[@]}"; do
