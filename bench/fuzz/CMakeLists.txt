@@ -36,6 +36,7 @@ fast_fuzz_harness(equipment DEPENDS fast::manikin)
 fast_fuzz_harness(aero_configuration DEPENDS fast::aero)
 fast_fuzz_harness(run_descriptor DEPENDS fast::aero)
 fast_fuzz_harness(forces DEPENDS fast::aero)
+fast_fuzz_harness(gui_api DEPENDS fast::gui)
 
 # The seeds of the checkpoint harness (bench/fuzz/make_seeds.sh): checkpoints of its solver.
 if(FAST_BUILD_TESTS)
