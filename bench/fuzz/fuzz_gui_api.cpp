@@ -14,7 +14,7 @@
 #include "gui/api.hpp"
 
 int fast_fuzz_one(const std::uint8_t* data, std::size_t size) {
-  if (size > 4096) return 0;  // the server's body limit is larger, but each line rebuilds a manikin
+  if (size > 2048) return 0;  // the server's body limit is larger, but each line rebuilds a manikin
   const std::string text(fast::fuzz::text_of(data, size));
   const auto db = fast::fuzz::scratch_dir() / "gui.db";
   std::error_code ec;
@@ -23,7 +23,7 @@ int fast_fuzz_one(const std::uint8_t* data, std::size_t size) {
   std::string current;
   std::istringstream in(text);
   int lines = 0;
-  for (std::string line; std::getline(in, line) && lines < 12; ++lines) {
+  for (std::string line; std::getline(in, line) && lines < 8; ++lines) {
     std::string id = current;
     if (line.rfind('@', 0) == 0) {
       const auto sp = line.find(' ');

@@ -9,6 +9,7 @@
 #                                       # minimised one, its smallest files up to FAST_FUZZ_CORPUS_KB
 #                                       # (default 24) KB (seeds and reproducers are kept)
 #   FAST_FUZZ_NO_BUILD=1 ...           # run the harnesses as built
+#   FAST_FUZZ_TIMEOUT=60 ...           # seconds one input may take (default 10)
 # Work files: build-fuzz/fuzz-out/<name>/ (log, growing corpus, minimised corpus, findings).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -40,7 +41,7 @@ for n in "${names[@]}"; do
   mkdir -p "$out/corpus" "$out/min" "$out/findings"
   cp bench/fuzz/corpus/"$n"/* "$out/corpus/" 2>/dev/null || true
   start=$(date +%s)
-  "$build/bin/fuzz_$n" "$out/corpus" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  "$build/bin/fuzz_$n" "$out/corpus" -max_total_time="$seconds" -timeout="${FAST_FUZZ_TIMEOUT:-10}" -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$out/findings/" >"$out/log" 2>&1 || status=1
   took=$(( $(date +%s) - start ))
   "$build/bin/fuzz_$n" -merge=1 "$out/min" "$out/corpus" >"$out/merge.log" 2>&1 || true

@@ -111,12 +111,28 @@ double silhouette_area(const TriangleMesh<F>& mesh, int axis, double pixel_m, co
         0, static_cast<std::int64_t>(std::floor(std::min({q[0].y(), q[1].y(), q[2].y()}) - 0.5)));
     const auto j1 =
         std::min<std::int64_t>(nv - 1, static_cast<std::int64_t>(std::ceil(std::max({q[0].y(), q[1].y(), q[2].y()}))));
-    for (auto j = j0; j <= j1; ++j)
-      for (auto i = i0; i <= i1; ++i) {
-        const Eigen::Vector2d c(static_cast<double>(i) + 0.5, static_cast<double>(j) + 0.5);
-        if (cross(q[0], q[1], c) >= 0 && cross(q[1], q[2], c) >= 0 && cross(q[2], q[0], c) >= 0)
-          lit[static_cast<std::size_t>(j * nu + i)] = 1;
+    // scanlines: the triangle's extent along u at each row's centre, edges included
+    for (auto j = j0; j <= j1; ++j) {
+      const double yc = static_cast<double>(j) + 0.5;
+      double xl = INFINITY, xr = -INFINITY;
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector2d& a = q[k];
+        const Eigen::Vector2d& b = q[(k + 1) % 3];
+        if ((a.y() < yc && b.y() < yc) || (a.y() > yc && b.y() > yc)) continue;
+        if (a.y() == b.y()) {
+          xl = std::min({xl, a.x(), b.x()});
+          xr = std::max({xr, a.x(), b.x()});
+        } else {
+          const double x = a.x() + (yc - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+          xl = std::min(xl, x);
+          xr = std::max(xr, x);
+        }
       }
+      if (!(xl <= xr)) continue;
+      const auto from = std::max<std::int64_t>(i0, static_cast<std::int64_t>(std::ceil(xl - 0.5)));
+      const auto to = std::min<std::int64_t>(i1, static_cast<std::int64_t>(std::floor(xr - 0.5)));
+      if (from <= to) std::fill_n(lit.begin() + j * nu + from, to - from + 1, char{1});
+    }
   }
   const auto count = std::count(lit.begin(), lit.end(), 1);
   return static_cast<double>(count) * pixel_m * pixel_m;
