@@ -89,7 +89,8 @@ std::string sh_quoted(const std::string& s) {
 // A POSIX shell command on `host` (through ssh, BatchMode: never a password prompt), or here.
 CommandOutput on_host(const std::string& host, const std::string& cmd, double timeout_s = 120) {
   if (host.empty()) return run_command({"sh", "-c", cmd}, {}, timeout_s);
-  return run_command({"ssh", "-o", "BatchMode=yes", host, cmd}, {}, timeout_s);
+  // through sh whatever the login shell is (csh users)
+  return run_command({"ssh", "-o", "BatchMode=yes", host, "sh -c " + sh_quoted(cmd)}, {}, timeout_s);
 }
 
 CommandOutput on_host_checked(const std::string& host, const std::string& cmd, const std::string& what) {
@@ -293,7 +294,7 @@ void cancel_batch_jobs(const std::vector<BatchHandle>& jobs) {
     list += std::string(list.empty() ? "" : " ") + (j.backend == "ssh" ? "-" : "") + std::to_string(j.id);
   }
   for (const auto& [where, list] : ids) {
-    const std::string cmd = where.first == "ssh" ? "kill -TERM -- " + list : "scancel --signal=TERM --full " + list;
+    const std::string cmd = where.first == "ssh" ? "kill -TERM " + list : "scancel --signal=TERM --full " + list;
     on_host_checked(where.second, cmd, where.first == "ssh" ? "kill" : "scancel");
   }
 }
