@@ -13,6 +13,7 @@
 
 #include "aero/aero_test.hpp"
 #include "aero/batch.hpp"
+#include "batch_test_setup.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "shapes.hpp"
@@ -34,30 +35,15 @@ int sh(const std::string& cmd) {
   return aero_test::shell(cmd);
 }
 
+using aero_test::batch_run_options;
+using aero_test::batch_spec;
 using aero_test::Workspace;
 Workspace workspace(const std::string& name) {
   return aero_test::workspace(name, CD0);
 }
-TestSpec spec(const Workspace& w, const std::string& name, const std::string& alpha = "80:100:20") {
-  TestSpec s;
-  s.name = name;
-  s.manikin = w.config.string();
-  s.alpha = alpha;
-  s.beta = "0";
-  s.airspeed_m_s = 40;
-  s.reynolds = 1e5;
-  return s;
-}
 BatchOptions slurm_options() {
   BatchOptions o;
   o.poll_s = 0.2;
-  return o;
-}
-RunOptions options(Executor* ex) {
-  RunOptions o;
-  o.executor = ex;
-  o.runner.poll_s = 0.05;
-  o.runner.report_interval_s = 1e9;
   return o;
 }
 int count(const AeroTest& t, RunStatus s) {
@@ -134,10 +120,10 @@ TEST(SlurmJobScript, RunsTheSolverAndWritesTheMarker) {
 // stays in the run folder; the coefficients equal those of the same test run by local processes.
 TEST_F(SlurmCluster, RunsATestAsTheLocalBackEndDoes) {
   auto w = workspace("slurm-run");
-  create_test(w.db, spec(w, "through-slurm", "80:110:10"));
-  create_test(w.db, spec(w, "local", "80:110:10"));
+  create_test(w.db, batch_spec(w, "through-slurm", "80:110:10"));
+  create_test(w.db, batch_spec(w, "local", "80:110:10"));
   BatchExecutor ex({.program = w.solver}, slurm_options());
-  const auto report = run_test(w.db, "through-slurm", options(&ex));
+  const auto report = run_test(w.db, "through-slurm", batch_run_options(&ex));
   EXPECT_EQ(report.summary.succeeded, 4);
   EXPECT_EQ(report.summary.detached, 0);
   RunOptions local;
@@ -163,13 +149,13 @@ TEST_F(SlurmCluster, RunsATestAsTheLocalBackEndDoes) {
 // `wait` command) picks them up by their stored ids, without a second submission, and imports them.
 TEST_F(SlurmCluster, DetachedJobsArePickedUpLater) {
   auto w = workspace("slurm-detach");
-  create_test(w.db, spec(w, "detached"));
+  create_test(w.db, batch_spec(w, "detached"));
   ::setenv("FAKE_SLEEP", "1", 1);
   BatchOptions so = slurm_options();
   so.detach = true;
   {
     BatchExecutor ex({.program = w.solver}, so);
-    const auto r = run_test(w.db, "detached", options(&ex));
+    const auto r = run_test(w.db, "detached", batch_run_options(&ex));
     EXPECT_EQ(r.summary.detached, 2);
     EXPECT_EQ(r.summary.succeeded, 0);
   }
@@ -177,7 +163,7 @@ TEST_F(SlurmCluster, DetachedJobsArePickedUpLater) {
   const auto before = load_test(w.db, "detached");
   EXPECT_EQ(count(before, RunStatus::running), 2);
   BatchExecutor ex({.program = w.solver}, slurm_options());
-  RunOptions o = options(&ex);
+  RunOptions o = batch_run_options(&ex);
   o.adopt_only = true;
   const auto r = run_test(w.db, "detached", o);
   EXPECT_EQ(r.summary.succeeded, 2);
@@ -189,12 +175,12 @@ TEST_F(SlurmCluster, DetachedJobsArePickedUpLater) {
   }
   EXPECT_EQ(load_results(w.db, "detached").results.size(), 2u);
   // a local runner does not start a run that a Slurm job holds
-  create_test(w.db, spec(w, "held"));
+  create_test(w.db, batch_spec(w, "held"));
   so.detach = true;
   ::setenv("FAKE_SLEEP", "30", 1);
   {
     BatchExecutor dex({.program = w.solver}, so);
-    run_test(w.db, "held", options(&dex));
+    run_test(w.db, "held", batch_run_options(&dex));
   }
   ::unsetenv("FAKE_SLEEP");
   RunOptions local;
@@ -209,19 +195,19 @@ TEST_F(SlurmCluster, DetachedJobsArePickedUpLater) {
   EXPECT_EQ(cancelled.summary.interrupted, 2);
   EXPECT_EQ(count(load_test(w.db, "held"), RunStatus::pending), 2);
   BatchExecutor again({.program = w.solver}, slurm_options());
-  EXPECT_EQ(run_test(w.db, "held", options(&again)).summary.succeeded, 2);
+  EXPECT_EQ(run_test(w.db, "held", batch_run_options(&again)).summary.succeeded, 2);
 }
 
 // kill -9 of an attached runner loses nothing: its jobs go on, the next runner adopts them.
 TEST_F(SlurmCluster, KilledRunnerLosesNothing) {
   auto w = workspace("slurm-kill");
-  create_test(w.db, spec(w, "killed"));
+  create_test(w.db, batch_spec(w, "killed"));
   ::setenv("FAKE_SLEEP", "2", 1);
   const pid_t pid = ::fork();
   if (pid == 0) {
     BatchExecutor ex({.program = w.solver}, slurm_options());
     try {
-      run_test(w.db, "killed", options(&ex));
+      run_test(w.db, "killed", batch_run_options(&ex));
     } catch (...) {
     }
     ::_exit(0);
@@ -241,7 +227,7 @@ TEST_F(SlurmCluster, KilledRunnerLosesNothing) {
   ::unsetenv("FAKE_SLEEP");
   ASSERT_TRUE(submitted);
   BatchExecutor ex({.program = w.solver}, slurm_options());
-  const auto r = run_test(w.db, "killed", options(&ex));
+  const auto r = run_test(w.db, "killed", batch_run_options(&ex));
   EXPECT_EQ(r.summary.succeeded, 2);
   for (const auto& run : load_test(w.db, "killed").runs) {
     EXPECT_EQ(run.status, RunStatus::done);
@@ -252,10 +238,10 @@ TEST_F(SlurmCluster, KilledRunnerLosesNothing) {
 // A failing solver: the run is failed with the solver's own error line and the job id.
 TEST_F(SlurmCluster, FailedJobReportsTheSolversError) {
   auto w = workspace("slurm-fail");
-  create_test(w.db, spec(w, "failing"));
+  create_test(w.db, batch_spec(w, "failing"));
   ::setenv("FAKE_FAIL", "a+080", 1);
   BatchExecutor ex({.program = w.solver}, slurm_options());
-  const auto r = run_test(w.db, "failing", options(&ex));
+  const auto r = run_test(w.db, "failing", batch_run_options(&ex));
   ::unsetenv("FAKE_FAIL");
   EXPECT_EQ(r.summary.failed, 1);
   EXPECT_EQ(r.summary.succeeded, 1);
@@ -272,7 +258,7 @@ TEST_F(SlurmCluster, FailedJobReportsTheSolversError) {
 // as cancelled and resumable; the next run submits it again, continuing from its checkpoint.
 TEST_F(SlurmCluster, JobCancelledFromOutsideIsResubmittedFromItsCheckpoint) {
   auto w = workspace("slurm-scancel");
-  create_test(w.db, spec(w, "outside"));
+  create_test(w.db, batch_spec(w, "outside"));
   // a solver that checkpoints when stopped: the fake one, slower, with a checkpoint file on SIGTERM
   const auto slow = w.dir / "bin" / "slow-flow";
   write_file_atomic(slow,
@@ -297,14 +283,14 @@ TEST_F(SlurmCluster, JobCancelledFromOutsideIsResubmittedFromItsCheckpoint) {
     }
   });
   BatchExecutor ex({.program = slow}, slurm_options());
-  const auto first = run_test(w.db, "outside", options(&ex));
+  const auto first = run_test(w.db, "outside", batch_run_options(&ex));
   outsider.join();
   EXPECT_GE(first.summary.interrupted, 1);
   const auto after = load_test(w.db, "outside");
   EXPECT_EQ(after.runs[0].status, RunStatus::pending);
   EXPECT_NE(after.runs[0].reason.find("interrupted"), std::string::npos) << after.runs[0].reason;
   BatchExecutor again({.program = slow}, slurm_options());
-  EXPECT_EQ(run_test(w.db, "outside", options(&again)).summary.succeeded + first.summary.succeeded, 2);
+  EXPECT_EQ(run_test(w.db, "outside", batch_run_options(&again)).summary.succeeded + first.summary.succeeded, 2);
   const auto log = slurp(std::filesystem::path(after.record.folder) / "runs" / after.runs[0].label / "solver.log");
   EXPECT_NE(log.find("--restart"), std::string::npos) << log;
   EXPECT_EQ(load_results(w.db, "outside").results.size(), 2u);

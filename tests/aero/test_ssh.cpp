@@ -8,6 +8,7 @@
 
 #include "aero/aero_test.hpp"
 #include "aero/batch.hpp"
+#include "batch_test_setup.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "shapes.hpp"
@@ -18,30 +19,15 @@ using namespace fast::aero;
 
 namespace {
 
+using aero_test::batch_run_options;
+using aero_test::batch_spec;
 using aero_test::Workspace;
 Workspace workspace(const std::string& name) {
   return aero_test::workspace(name, 1.1);
 }
-TestSpec spec(const Workspace& w, const std::string& name, const std::string& alpha = "80:100:20") {
-  TestSpec s;
-  s.name = name;
-  s.manikin = w.config.string();
-  s.alpha = alpha;
-  s.beta = "0";
-  s.airspeed_m_s = 40;
-  s.reynolds = 1e5;
-  return s;
-}
-RunOptions options(Executor* ex) {
-  RunOptions o;
-  o.executor = ex;
-  o.runner.poll_s = 0.05;
-  o.runner.report_interval_s = 1e9;
-  return o;
-}
 // The local run of the same test, for comparison.
 TestResults local_results(const Workspace& w, const std::string& name, const std::string& alpha = "80:100:20") {
-  create_test(w.db, spec(w, name, alpha));
+  create_test(w.db, batch_spec(w, name, alpha));
   RunOptions o;
   o.solver.program = w.solver;
   o.runner.poll_s = 0.02;
@@ -68,7 +54,7 @@ std::filesystem::path sleepy(const Workspace& w, int seconds) {
 
 TEST_F(SshHost, RunsATestOnTheHostAsLocally) {
   auto w = workspace("ssh-run");
-  create_test(w.db, spec(w, "remote", "80:110:10"));
+  create_test(w.db, batch_spec(w, "remote", "80:110:10"));
   BatchOptions o;
   o.host = "fasttest";
   o.scheduler = false;
@@ -77,7 +63,7 @@ TEST_F(SshHost, RunsATestOnTheHostAsLocally) {
   o.poll_s = 0.2;
   BatchExecutor ex({}, o);
   EXPECT_EQ(ex.name(), "ssh");
-  EXPECT_EQ(run_test(w.db, "remote", options(&ex)).summary.succeeded, 4);
+  EXPECT_EQ(run_test(w.db, "remote", batch_run_options(&ex)).summary.succeeded, 4);
   const auto a = load_results(w.db, "remote");
   for (const auto& r : a.runs) {
     const auto h = parse_batch_handle(r.job);
@@ -96,7 +82,7 @@ TEST_F(SshHost, RunsATestOnTheHostAsLocally) {
 // interrupted one), picked up by a later runner as resumable, and completed by the next run.
 TEST_F(SshHost, DetachedCancelledAndResumed) {
   auto w = workspace("ssh-detach");
-  create_test(w.db, spec(w, "remote"));
+  create_test(w.db, batch_spec(w, "remote"));
   BatchOptions o;
   o.host = "fasttest";
   o.scheduler = false;
@@ -106,7 +92,7 @@ TEST_F(SshHost, DetachedCancelledAndResumed) {
   o.detach = true;
   {
     BatchExecutor ex({}, o);
-    EXPECT_EQ(run_test(w.db, "remote", options(&ex)).summary.detached, 2);
+    EXPECT_EQ(run_test(w.db, "remote", batch_run_options(&ex)).summary.detached, 2);
   }
   std::vector<BatchHandle> jobs;
   for (const auto& r : load_test(w.db, "remote").runs) {
@@ -119,13 +105,13 @@ TEST_F(SshHost, DetachedCancelledAndResumed) {
   cancel_batch_jobs(jobs);
   o.detach = false;
   BatchExecutor waiter({}, o);
-  RunOptions wait = options(&waiter);
+  RunOptions wait = batch_run_options(&waiter);
   wait.adopt_only = true;
   EXPECT_EQ(run_test(w.db, "remote", wait).summary.interrupted, 2);
   for (const auto& r : load_test(w.db, "remote").runs) EXPECT_EQ(r.status, RunStatus::pending);
   o.remote_program = w.solver.string();
   BatchExecutor again({}, o);
-  EXPECT_EQ(run_test(w.db, "remote", options(&again)).summary.succeeded, 2);
+  EXPECT_EQ(run_test(w.db, "remote", batch_run_options(&again)).summary.succeeded, 2);
   expect_same_coefficients(load_results(w.db, "remote"), local_results(w, "here"));
 }
 
@@ -133,12 +119,12 @@ TEST_F(SshHost, DetachedCancelledAndResumed) {
 // cannot be written — one-line errors naming the cause, the database unchanged.
 TEST_F(SshHost, UnreachableHostMissingSolverUnwritableFolderChangeNothing) {
   auto w = workspace("ssh-preflight");
-  create_test(w.db, spec(w, "t"));
+  create_test(w.db, batch_spec(w, "t"));
   auto refused = [&](BatchOptions o, const std::string& fragment) {
     o.scheduler = false;
     BatchExecutor ex({}, o);
     try {
-      run_test(w.db, "t", options(&ex));
+      run_test(w.db, "t", batch_run_options(&ex));
       ADD_FAILURE() << "not refused: " << fragment;
     } catch (const RuntimeError& e) {
       const std::string m = e.what();
@@ -164,7 +150,7 @@ TEST_F(SshHost, UnreachableHostMissingSolverUnwritableFolderChangeNothing) {
 
 TEST_F(SshSlurmHost, RunsATestThroughTheHostsSlurm) {
   auto w = workspace("ssh-slurm");
-  create_test(w.db, spec(w, "cluster"));
+  create_test(w.db, batch_spec(w, "cluster"));
   BatchOptions o;
   o.host = "fasttest";
   o.remote_dir = (w.dir / "on-login-node").string();
@@ -172,7 +158,7 @@ TEST_F(SshSlurmHost, RunsATestThroughTheHostsSlurm) {
   o.poll_s = 0.2;
   BatchExecutor ex({}, o);
   EXPECT_EQ(ex.name(), "ssh+slurm");
-  EXPECT_EQ(run_test(w.db, "cluster", options(&ex)).summary.succeeded, 2);
+  EXPECT_EQ(run_test(w.db, "cluster", batch_run_options(&ex)).summary.succeeded, 2);
   const auto a = load_results(w.db, "cluster");
   for (const auto& r : a.runs) {
     const auto h = parse_batch_handle(r.job);
