@@ -29,6 +29,23 @@ bool BoundarySet::has_outflow() const {
   return false;
 }
 
+bool BoundarySet::has_inflow() const {
+  for (const auto& f : faces)
+    if (f.type == BoundaryType::inflow) return true;
+  return false;
+}
+
+Vec3d BoundarySet::free_stream() const {
+  for (const auto& f : faces)
+    if (f.type == BoundaryType::inflow) return f.velocity;
+  return {0.0, 0.0, 0.0};
+}
+
+Vec3d BoundarySet::far_field(const Vec3d& x) const {
+  const Vec3d v = free_stream(), w = frame.rotation_velocity(x);
+  return {v[0] - w[0], v[1] - w[1], v[2] - w[2]};
+}
+
 const char* BoundarySet::face_name(int f) {
   static const char* names[6] = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
   return names[f];
@@ -69,6 +86,26 @@ void for_boundary_faces(const Block& b, int d, int side, F&& fn) {
       idx[d2] = q;
       fn(idx);
     }
+}
+
+// Coordinate (m) of slot `i` along axis e of the block: a face (the high face of cell i) or a centre.
+inline double slot_coordinate(const Block& b, int e, int i, bool face) {
+  const AxisMetrics& m = b.metrics[e];
+  return face ? m.xc()[i] + 0.5 * m.w()[i] : m.xc()[i];
+}
+
+// Position of component c's slot (i, j, k), with the coordinate along d replaced by `along_d`.
+inline Vec3d slot_position(const Block& b, int c, int d, double along_d, int i, int j, int k) {
+  const int idx[3] = {i, j, k};
+  Vec3d x{};
+  for (int e = 0; e < 3; ++e) x[e] = e == d ? along_d : slot_coordinate(b, e, idx[e], e == c);
+  return x;
+}
+
+// The coordinate of domain face (d, side), m.
+inline double domain_face_coordinate(const Block& b, int d, int side) {
+  const AxisMetrics& m = b.metrics[d];
+  return side == 0 ? m.xc()[0] - 0.5 * m.w()[0] : m.xc()[b.n(d) - 1] + 0.5 * m.w()[b.n(d) - 1];
 }
 
 // The cell next to a boundary face slot (for its area): index 0 at the low face.
@@ -114,9 +151,14 @@ void apply_velocity_boundaries(const Block& b, const BoundarySet& bc, VelocityFi
         const std::ptrdiff_t sd = stride(u[d], d);
         const bool set = fb.type != BoundaryType::outflow;
         const double value = fb.type == BoundaryType::inflow ? fb.velocity[d] : 0.0;
+        const bool turning = fb.type == BoundaryType::inflow && bc.frame.active();
+        const double xd = domain_face_coordinate(b, d, side);
         for_each(plane_box(u[d], d, side == 0 ? -1 : n - 1), [&](int i, int j, int k) {
           const std::ptrdiff_t o = v.offset(i, j, k);
-          if (set) v.p[o] = value;
+          if (turning)
+            v.p[o] = value - bc.frame.rotation_velocity(slot_position(b, d, d, xd, i, j, k))[d];
+          else if (set)
+            v.p[o] = value;
           if (side == 1) v.p[o + sd] = v.p[o];
         });
       }
@@ -127,13 +169,30 @@ void apply_velocity_boundaries(const Block& b, const BoundarySet& bc, VelocityFi
         const std::ptrdiff_t to_inside = stride(u[c], d) * (side == 0 ? 1 : -1);
         const bool dirichlet = fb.type == BoundaryType::inflow || fb.type == BoundaryType::wall;
         const double ub = fb.velocity[c];
-        const Box ghost = plane_box(u[c], d, side == 0 ? -1 : n);
-        if (dirichlet)
+        const int g = side == 0 ? -1 : n;
+        const Box ghost = plane_box(u[c], d, g);
+        const bool turning = bc.frame.active() && fb.type != BoundaryType::wall && fb.type != BoundaryType::free_slip;
+        if (dirichlet && turning) {
+          const double xd = domain_face_coordinate(b, d, side);
+          for_each(ghost, [&](int i, int j, int k) {
+            const std::ptrdiff_t o = v.offset(i, j, k);
+            const double w = bc.frame.rotation_velocity(slot_position(b, c, d, xd, i, j, k))[c];
+            v.p[o] = 2.0 * (ub - w) - v.p[o + to_inside];
+          });
+        } else if (dirichlet)
           for_each(ghost, [&](int i, int j, int k) {
             const std::ptrdiff_t o = v.offset(i, j, k);
             v.p[o] = 2.0 * ub - v.p[o + to_inside];
           });
-        else
+        else if (turning) {  // outflow: the deviation from the far field has zero gradient
+          const double xg = b.metrics[d].xc()[g], xi = b.metrics[d].xc()[side == 0 ? 0 : n - 1];
+          for_each(ghost, [&](int i, int j, int k) {
+            const std::ptrdiff_t o = v.offset(i, j, k);
+            const double wg = bc.frame.rotation_velocity(slot_position(b, c, d, xg, i, j, k))[c];
+            const double wi = bc.frame.rotation_velocity(slot_position(b, c, d, xi, i, j, k))[c];
+            v.p[o] = v.p[o + to_inside] - (wg - wi);
+          });
+        } else
           for_each(ghost, [&](int i, int j, int k) {
             const std::ptrdiff_t o = v.offset(i, j, k);
             v.p[o] = v.p[o + to_inside];

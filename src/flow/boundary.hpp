@@ -12,6 +12,9 @@
 //              Neumann pressure problem is then compatible)
 //   free_slip  u_n = 0, zero shear (tangential zero-gradient)
 //   wall       no-slip, u_n = 0 and the tangential velocity of the wall (moving lid), m/s
+// In a rotating frame (BoundarySet::frame, flow/rotating_frame.hpp) the inflow value at a point x
+// is V∞ − Ω × (x − c) (V∞ the face's velocity, the same on every inflow face) and outflow faces
+// extrapolate the tangential deviation from that far field; walls turn with the frame.
 // The pressure is periodic in periodic directions and homogeneous Neumann everywhere else.
 
 #include <array>
@@ -19,6 +22,7 @@
 
 #include "flow/block.hpp"
 #include "flow/field.hpp"
+#include "flow/rotating_frame.hpp"
 
 namespace fast::flow {
 
@@ -33,10 +37,16 @@ struct FaceBoundary {
 // Faces in the order x_min, x_max, y_min, y_max, z_min, z_max: face(d, side) = 2 d + side.
 struct BoundarySet {
   std::array<FaceBoundary, 6> faces{};
+  RotatingFrame frame{};  // the frame the velocities are relative to (inactive: inertial)
   const FaceBoundary& face(int d, int side) const { return faces[static_cast<std::size_t>(2 * d + side)]; }
   bool periodic(int d) const { return faces[static_cast<std::size_t>(2 * d)].type == BoundaryType::periodic; }
   std::array<bool, 3> periodic_axes() const { return {periodic(0), periodic(1), periodic(2)}; }
   bool has_outflow() const;
+  bool has_inflow() const;
+  // V∞: the velocity of the inflow faces (the first one's; zero without an inflow face), m/s
+  Vec3d free_stream() const;
+  // The far field at x (m): V∞ − Ω × (x − c), m/s
+  Vec3d far_field(const Vec3d& x) const;
   static const char* face_name(int f);  // "x_min" ...
 };
 

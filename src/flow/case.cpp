@@ -77,6 +77,72 @@ BoundarySet read_boundaries(const Section& b) {
   return set;
 }
 
+// [frame]: rotation_rad_s = [p, q, r] (CFD axes), center_m = [x, y, z] (flow/rotating_frame.hpp),
+// checked against the boundaries and the domain.
+RotatingFrame read_frame(const Section& s, const BoundarySet& bc, const Grid& g) {
+  RotatingFrame f;
+  if (!s.present()) return f;
+  const auto om = s.reals("rotation_rad_s", 3);
+  const auto c = s.reals("center_m", 3);
+  f.rotation = {om[0], om[1], om[2]};
+  f.center = {c[0], c[1], c[2]};
+  const auto domain = fmt::format("[{}, {}] x [{}, {}] x [{}, {}] m", g.axes[0].min(), g.axes[0].max(), g.axes[1].min(),
+                                  g.axes[1].max(), g.axes[2].min(), g.axes[2].max());
+  for (int d = 0; d < 3; ++d)
+    if (!(f.center[d] >= g.axes[d].min() && f.center[d] <= g.axes[d].max()))
+      s.fail("center_m", fmt::format("a point inside the domain {}", domain),
+             fmt::format("{} = {} m is outside", axis_name(d), f.center[d]));
+  if (!f.active()) return f;
+  for (int d = 0; d < 3; ++d)
+    if (bc.periodic(d) && (f.rotation[(d + 1) % 3] != 0.0 || f.rotation[(d + 2) % 3] != 0.0))
+      s.fail("rotation_rad_s", fmt::format("a rotation about {} only (the periodic direction)", axis_name(d)),
+             "the far field of a rotation about another axis is not periodic");
+  bool closed = true;
+  for (int face = 0; face < 6; ++face) {
+    const auto t = bc.faces[face].type;
+    if (t != BoundaryType::wall && t != BoundaryType::free_slip && t != BoundaryType::periodic) closed = false;
+  }
+  if (!bc.has_inflow() && !closed)
+    s.fail("rotation_rad_s",
+           "an inflow face (the far field V∞ − Ω × r enters there), or a box closed by walls turning with the frame",
+           "no inflow face");
+  const Vec3d v = bc.free_stream();
+  for (int face = 0; face < 6; ++face)
+    if (bc.faces[face].type == BoundaryType::inflow && bc.faces[face].velocity != v)
+      s.fail("rotation_rad_s", "inflow faces of one free stream V∞ (the same velocity_m_s on each)",
+             fmt::format("boundary.{} differs from the first inflow face", BoundarySet::face_name(face)));
+  // on a face the free stream enters, the inward speed (V∞ − Ω × r)·n is linear: its least value is
+  // at a corner; it must stay positive there, which bounds |Ω| along this rotation axis
+  for (int face = 0; face < 6; ++face) {
+    if (bc.faces[face].type != BoundaryType::inflow) continue;
+    const int d = face / 2, side = face % 2;
+    const double inward = side == 0 ? 1.0 : -1.0;
+    if (!(v[d] * inward > 0.0)) continue;
+    const int d1 = (d + 1) % 3, d2 = (d + 2) % 3;
+    double worst = 1e300, limit = 1e300;
+    Vec3d at{};
+    for (int corner = 0; corner < 4; ++corner) {
+      Vec3d x{};
+      x[d] = side == 0 ? g.axes[d].min() : g.axes[d].max();
+      x[d1] = corner & 1 ? g.axes[d1].max() : g.axes[d1].min();
+      x[d2] = corner & 2 ? g.axes[d2].max() : g.axes[d2].min();
+      const double turn = f.rotation_velocity(x)[d] * inward;  // inward speed taken away by the rotation
+      const double speed = v[d] * inward - turn;
+      if (speed < worst) worst = speed, at = x;
+      if (turn > 0.0) limit = std::min(limit, v[d] * inward / turn);
+    }
+    if (worst <= 0.0) {
+      double norm = 0.0;
+      for (double w : f.rotation) norm += w * w;
+      s.fail("rotation_rad_s",
+             fmt::format("|Ω| below {:.4g} rad/s about this axis (the far field reverses on inflow face {} beyond it)",
+                         limit * std::sqrt(norm), BoundarySet::face_name(face)),
+             fmt::format("inward speed {:.3g} m/s at ({:.3g}, {:.3g}, {:.3g}) m", worst, at[0], at[1], at[2]));
+    }
+  }
+  return f;
+}
+
 InitialCondition read_initial(const Section& s) {
   InitialCondition ic;
   const std::string kind = s.text("type", {.def = "uniform", .choices = {"uniform", "taylor_green", "channel"}});
@@ -221,6 +287,8 @@ FlowCase read_case(const Config& cfg) {
                                     .detail = fmt::format("net inflow {:.6g} m^3/s with no outflow face", -q)});
   }
 
+  c.boundaries.frame = read_frame(root.section("frame"), c.boundaries, c.grid);
+
   c.initial = read_initial(root.section("initial"));
   if (c.initial.kind == InitialCondition::Kind::channel) {
     const Section s = root.section("initial");
@@ -322,6 +390,7 @@ void apply_initial_condition(const InitialCondition& ic, FlowSolver& solver) {
   const auto mine = [&](int d, int i) { return i >= b.offset[d] && i < b.offset[d] + b.local[d]; };
   // the noise is drawn for every global cell in the same order on every rank (the same field
   // whatever the decomposition); each rank keeps its own cells
+  const RotatingFrame& frame = solver.boundaries().frame;
   std::mt19937_64 rng(ic.seed);
   std::uniform_real_distribution<double> noise(-1.0, 1.0);
   for (int k = 0; k < g.n(2); ++k)
@@ -339,7 +408,8 @@ void apply_initial_condition(const InitialCondition& ic, FlowSolver& solver) {
           x[d] = g.axes[d].faces[idx[d] + 1];
           double v = 0.0;
           if (ic.kind == InitialCondition::Kind::uniform) {
-            v = ic.velocity[d];
+            // in a rotating frame: a uniform stream of the inertial frame, seen from the turning one
+            v = ic.velocity[d] - frame.rotation_velocity({x[0], x[1], x[2]})[d];
           } else if (ic.kind == InitialCondition::Kind::channel) {
             v = channel_initial_velocity(ic, nu, g, x[0], x[1], x[2])[d];
           } else {

@@ -105,7 +105,8 @@ FlowCase read_case(const Config& cfg);
 // Convenience: from a file with --set overrides.
 FlowCase read_case_file(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
 
-// Set the initial velocity of the solver (then projected).
+// Set the initial velocity of the solver (then projected). In a rotating frame the uniform velocity
+// is that of the inertial frame: u = U − Ω × (x − c).
 void apply_initial_condition(const InitialCondition& ic, FlowSolver& solver);
 
 // Checks that need the initial velocity: a fixed dt over the stability limits is an InputError.

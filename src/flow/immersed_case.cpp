@@ -139,19 +139,25 @@ ImmersedSetup setup_immersed(const ImmersedCase& c, FlowSolver& solver) {
     s.mask = build_solid_mask(solver.grid(), s.bodies, c.mask);
     for (std::size_t b = 0; b < s.bodies.size(); ++b)
       log::info("body '{}': {} solid cells", s.bodies[b].name, s.mask.solid_cells_per_body[b]);
+    const BoundarySet& bc = solver.boundaries();
     if (c.forces.surface_check) {
-      auto hook = std::make_unique<BalancedDirectForcing>(solver.grid(), solver.boundaries(), solver.settings().nu,
-                                                          s.bodies, s.mask);
+      auto hook = std::make_unique<BalancedDirectForcing>(solver.grid(), bc, solver.settings().nu, s.bodies, s.mask);
+      hook->set_frame(solver.grid(), bc.frame, bc.free_stream());
       s.surface_check = hook.get();
       solver.set_forcing(std::move(hook));
     } else {
-      solver.set_forcing(std::make_unique<DirectForcing>(solver.grid(), s.bodies, s.mask));
+      auto hook = std::make_unique<DirectForcing>(solver.grid(), s.bodies, s.mask);
+      hook->set_frame(solver.grid(), bc.frame, bc.free_stream());
+      solver.set_forcing(std::move(hook));
     }
+    // a rotating frame's Coriolis term stays off the solid faces (they hold the body's velocity)
+    if (bc.frame.active()) solver.set_frame_exempt_faces({s.mask.n, s.mask.face_body});
   }
   if (c.les.model != LesCase::Model::none) {
     auto model = std::make_unique<VremanModel>(c.les.vreman);
     model->set_viscosity(solver.settings().nu);  // the dynamic procedure (You & Moin) needs ν
     if (!s.bodies.empty()) model->set_solid_cells(s.mask.solid_cells_mask());
+    model->set_frame_rotation(solver.boundaries().frame.rotation);
     s.les = model.get();
     solver.set_eddy_viscosity(std::move(model));
   }

@@ -8,6 +8,7 @@
 #include "flow/poisson.hpp"
 #include "flow/projection.hpp"
 #include "flow/rk3.hpp"
+#include "flow/rotating_frame.hpp"
 #include "flow/sgs_models.hpp"
 
 namespace fast::flow {
@@ -49,9 +50,26 @@ DirectForcing::DirectForcing(const Grid& g, const std::vector<ImmersedBody>& bod
   }
 }
 
-void DirectForcing::apply(const Grid&, const ForcingStage&, VelocityField& u, std::vector<BodyLoad>& loads) {
+void DirectForcing::set_frame(const Grid& g, const RotatingFrame& frame, const Vec3d& v_inf) {
+  frame_force_.assign(names_.size(), Eigen::Vector3d::Zero());
+  frame_moment_.assign(names_.size(), Eigen::Vector3d::Zero());
+  if (!frame.active()) return;
+  for (const auto& f : faces_) {
+    Eigen::Vector3d push = Eigen::Vector3d::Zero();
+    push[f.d] = -frame_potential_gradient(g, frame, v_inf, f.d, f.i, f.j, f.k) * f.volume;
+    frame_force_[static_cast<std::size_t>(f.body)] += push;
+    frame_moment_[static_cast<std::size_t>(f.body)] += f.arm.cross(push);
+  }
+}
+
+void DirectForcing::apply(const Grid&, const ForcingStage& st, VelocityField& u, std::vector<BodyLoad>& loads) {
   if (loads.size() != names_.size())
     throw RuntimeError(fmt::format("direct forcing: {} load accumulators for {} bodies", loads.size(), names_.size()));
+  for (std::size_t b = 0; b < frame_force_.size(); ++b)
+    for (int c = 0; c < 3; ++c) {
+      loads[b].momentum[static_cast<std::size_t>(c)] += st.dt_stage * frame_force_[b][c];
+      loads[b].angular_momentum[static_cast<std::size_t>(c)] += st.dt_stage * frame_moment_[b][c];
+    }
   for (const auto& f : faces_) {
     double& v = u[f.d](f.i, f.j, f.k);
     const double removed = v * f.volume;  // m^4/s: momentum per unit density the body takes from the fluid
@@ -347,6 +365,10 @@ void BalancedDirectForcing::apply(const Grid& g, const ForcingStage& st, Velocit
       SurfaceLoad& a = acc_[b];
       a.pressure += prev_alpha_dt_ * pressure_prev_[b].pressure;
       a.moment += prev_alpha_dt_ * pressure_prev_[b].moment + dt * gamma[k] * now[b].moment;
+      if (!inner_.frame_force().empty()) {  // the rotating frame's share of the true pressure
+        a.pressure += st.dt_stage * inner_.frame_force()[b];
+        a.moment += st.dt_stage * inner_.frame_moment()[b];
+      }
       a.convective += dt * gamma[k] * now[b].convective;
       a.viscous += dt * gamma[k] * now[b].viscous;
       a.area = now[b].area;

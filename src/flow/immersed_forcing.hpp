@@ -53,6 +53,7 @@
 #include "flow/grid.hpp"
 #include "flow/hooks.hpp"
 #include "flow/immersed_bodies.hpp"
+#include "flow/rotating_frame.hpp"
 
 namespace fast::flow {
 
@@ -63,6 +64,13 @@ class DirectForcing : public ForcingHook {
   std::vector<std::string> bodies() const override { return names_; }
   void apply(const Grid& grid, const ForcingStage& stage, VelocityField& u_star, std::vector<BodyLoad>& loads) override;
   std::size_t solid_faces() const { return faces_.size(); }
+  // In a rotating frame (flow/rotating_frame.hpp) the solver's pressure is p' = p − ψ; each stage
+  // then adds dt_stage × (−Σ (grad ψ)_face V_face) of the body's solid faces (and its moment), so
+  // that the loads are those of the true pressure. v_inf: the free stream V∞ (m/s).
+  void set_frame(const Grid& grid, const RotatingFrame& frame, const Vec3d& v_inf);
+  // That term per body: force per unit density (m^4/s²) and moment (m^5/s²); zero without a frame.
+  const std::vector<Eigen::Vector3d>& frame_force() const { return frame_force_; }
+  const std::vector<Eigen::Vector3d>& frame_moment() const { return frame_moment_; }
 
  private:
   struct SolidFace {
@@ -73,6 +81,7 @@ class DirectForcing : public ForcingHook {
   };
   std::vector<std::string> names_;
   std::vector<SolidFace> faces_;
+  std::vector<Eigen::Vector3d> frame_force_, frame_moment_;
 };
 
 // Set the velocity of every solid face to zero (the body's), e.g. on the initial field before the
@@ -117,6 +126,10 @@ class BalancedDirectForcing : public ForcingHook {
                         const SolidMask& mask);
   ~BalancedDirectForcing() override;
   std::string name() const override { return "direct-forcing+surface-balance"; }
+  // DirectForcing::set_frame; the frame's term is counted in the pressure part.
+  void set_frame(const Grid& grid, const RotatingFrame& frame, const Vec3d& v_inf) {
+    inner_.set_frame(grid, frame, v_inf);
+  }
   std::vector<std::string> bodies() const override { return inner_.bodies(); }
   void apply(const Grid& grid, const ForcingStage& stage, VelocityField& u_star, std::vector<BodyLoad>& loads) override;
   // false until a whole step with a known previous stage has been split

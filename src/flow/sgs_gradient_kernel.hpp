@@ -55,7 +55,18 @@ class CellGradientKernel {
         a[di][dj] = (uc[c + hi] - uc[c + lo]) * inv;
       }
     }
+    if (has_offset_)
+      for (int di = 0; di < 3; ++di)
+        for (int dj = 0; dj < 3; ++dj) a[di][dj] += offset_[di][dj];
     return a;
+  }
+
+  // A constant tensor added to every gradient (1/s): the rotation of a turning frame.
+  void set_offset(const GradientTensor& w) {
+    offset_ = w;
+    has_offset_ = false;
+    for (const auto& row : w)
+      for (double x : row) has_offset_ = has_offset_ || x != 0.0;
   }
 
   // Whether the tables were built for a grid of this shape.
@@ -76,6 +87,8 @@ class CellGradientKernel {
   std::array<std::vector<std::ptrdiff_t>, 3> hi_step_;  // ... to the upper one
   std::array<std::vector<double>, 3> inv_dist_;         // 1 / (x_hi − x_lo), 0 on an axis of one cell
   std::array<std::vector<double>, 3> centre_;           // cell-centred u, v, w (nx·ny·nz each), m/s
+  GradientTensor offset_{};
+  bool has_offset_ = false;
 };
 
 }  // namespace fast::flow

@@ -78,7 +78,10 @@ void VremanModel::compute(const Grid& g, const VelocityField& u, Field& nu_t) {
   const bool update = settings_.dynamic && calls_ % settings_.update_every == 0;
   if (!settings_.dynamic) coefficient_ = settings_.constant;
   // the cell-centred velocities, unless neither the dynamic procedure nor ν_t needs them (C = 0)
-  if (!gradients_ || !gradients_->fits(g)) gradients_.emplace(g);
+  if (!gradients_ || !gradients_->fits(g)) {
+    gradients_.emplace(g);
+    gradients_->set_offset(frame_gradient_);
+  }
   if (update || coefficient_ != 0.0) gradients_->load(g, u, parallel_worth(static_cast<long long>(cells)));
   const CellGradientKernel& grad = *gradients_;
   const double* wx = g.metrics[0].w();

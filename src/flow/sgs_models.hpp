@@ -22,6 +22,7 @@
 #include "flow/field.hpp"
 #include "flow/grid.hpp"
 #include "flow/hooks.hpp"
+#include "flow/rotating_frame.hpp"
 #include "flow/sgs_dynamic_vreman.hpp"
 #include "flow/sgs_gradient_kernel.hpp"
 #include "flow/sgs_vreman.hpp"
@@ -48,6 +49,12 @@ class VremanModel : public EddyViscosityModel {
   void set_viscosity(double nu) { viscosity_ = nu; }
   // Solid cells (1) of the interior, index i + nx*(j + ny*k); empty: all fluid.
   void set_solid_cells(std::vector<std::uint8_t> solid) { solid_ = std::move(solid); }
+  // In a frame turning at Ω (rad/s; flow/rotating_frame.hpp): the model sees the gradient of the
+  // inertial frame, ∇u + W(Ω).
+  void set_frame_rotation(const std::array<double, 3>& omega) {
+    frame_gradient_ = frame_gradient(omega);
+    if (gradients_) gradients_->set_offset(frame_gradient_);
+  }
   void compute(const Grid& grid, const VelocityField& velocity, Field& nu_t) override;
   // The coefficient used by the last compute() and, when dynamic, the last procedure's result.
   double coefficient() const override { return coefficient_; }
@@ -62,6 +69,7 @@ class VremanModel : public EddyViscosityModel {
   DynamicVremanResult last_{};
   long long calls_ = 0;
   std::optional<CellGradientKernel> gradients_;  // built for the grid of the first compute()
+  GradientTensor frame_gradient_{};              // W of the frame's rotation (zero: inertial)
 };
 
 }  // namespace fast::flow

@@ -154,6 +154,7 @@ void FlowSolver::stage(int k, double dt) {
     rk[d] = RkStage{dt * rk3::gamma[k], dt * rk3::zeta[k], alpha * dt * settings_.body_force[d]};
   }
   momentum_rk_update_all(block_, u, boxes, settings_.nu, nuf, rk, rhs_, u_next_);
+  if (bc_.frame.active()) add_coriolis(block_, bc_.frame, u, boxes, dt * rk3::gamma[k], frame_exempt_, rhs_, u_next_);
   for (int d = 0; d < 3; ++d) std::swap(u[d], u_next_[d]);
   timings_.momentum_s += seconds_since(t0);
   t0 = clock_type::now();
@@ -187,7 +188,10 @@ void FlowSolver::stage(int k, double dt) {
   // pressure: its drag on a sphere is 4.5 % below the forcing integral, the weighted one agrees
   // (tests/flow/validation_force_methods.cpp). Away from bodies both are p to O(dt).
   weighted_array_to_field(work, alpha, k > 0, state_.p);
-  if (k == 2) fill_scalar_ghosts(block_, bc_, state_.p);
+  if (k == 2) {
+    if (bc_.frame.active()) add_frame_potential(block_, bc_.frame, bc_.free_stream(), state_.p);
+    fill_scalar_ghosts(block_, bc_, state_.p);
+  }
   apply_velocity_boundaries(block_, bc_, u);
   timings_.other_s += seconds_since(t0);
 }

@@ -7,7 +7,8 @@
 // Rogers (flow/rk3.hpp) with a pressure projection at every stage, as in CaNS
 // (Costa, Comput. Math. Appl. 76 (2018) 1853). Stage k (gamma, zeta, alpha = gamma + zeta):
 //   1. nu_t from the eddy-viscosity model (hook a), if any;
-//   2. R_k = convection + diffusion of u_{k-1};
+//   2. R_k = convection + diffusion of u_{k-1} (+ Coriolis in a rotating frame, whose potential
+//      terms the pressure carries: flow/rotating_frame.hpp);
 //   3. u* = u_{k-1} + dt (gamma_k R_k + zeta_k R_{k-1});  outflow faces advanced convectively and
 //      balanced to zero net flux;
 //   4. direct forcing on u* (hook b), if any;
@@ -100,6 +101,8 @@ class FlowSolver {
   // Extension points (hooks.hpp). The solver owns them.
   void set_eddy_viscosity(std::unique_ptr<EddyViscosityModel> model);
   void set_forcing(std::unique_ptr<ForcingHook> hook);
+  // Faces the rotating frame's Coriolis term leaves out (flow/rotating_frame.hpp): the bodies' solid faces.
+  void set_frame_exempt_faces(FrameExemptFaces faces) { frame_exempt_ = std::move(faces); }
   // Forces on the bodies of the forcing hook over the last step: momentum / dt (m^4/s^2 per unit
   // density; multiply by density for N), one entry per body.
   const std::vector<BodyLoad>& last_loads() const { return loads_; }
@@ -164,6 +167,7 @@ class FlowSolver {
   std::unique_ptr<EddyViscosityModel> nu_model_;
   std::unique_ptr<ForcingHook> forcing_;
   std::vector<BodyLoad> loads_;
+  FrameExemptFaces frame_exempt_;
   StepTimings timings_;
 };
 
