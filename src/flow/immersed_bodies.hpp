@@ -47,6 +47,9 @@ struct ImmersedBody {
   mesh::TriangleMesh<frame::Cfd> surface;                     // placed, m
   Eigen::Vector3d reference_point = Eigen::Vector3d::Zero();  // CFD axes, m
   mesh::MeshReport report;                                    // of the mesh as given
+  // rad/s, CFD axes: the surface moves at spin × (x − reference_point) while the shape stays (a
+  // body of revolution spinning about its axis); zero: at rest
+  Eigen::Vector3d spin = Eigen::Vector3d::Zero();
 };
 
 // Scale, rotate and translate a body mesh into the CFD frame; validate it first (InputError naming

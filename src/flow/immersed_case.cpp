@@ -54,6 +54,7 @@ ImmersedCase read_immersed_case(const Section& root, const std::filesystem::path
     }
     bc.placement.transform = RigidTransform<frame::Cfd, frame::Body>{rot, Vec3<frame::Cfd>(t)};
     bc.placement.reference_point_body = vec3(b, "reference_point_m", {0, 0, 0});
+    bc.spin = vec3(b, "spin_rad_s", {0, 0, 0});
     c.bodies.push_back(std::move(bc));
   }
 
@@ -132,6 +133,13 @@ ImmersedSetup setup_immersed(const ImmersedCase& c, FlowSolver& solver) {
   for (const auto& b : c.bodies) {
     const auto mesh = mesh::read_mesh<frame::Body>(b.mesh);
     s.bodies.push_back(place_body(b.name, mesh, b.placement, b.mesh.filename().string() + ", " + b.where));
+    s.bodies.back().spin = b.spin;
+    if (c.forces.surface_check && b.spin.squaredNorm() > 0)
+      throw InputError(
+          ErrorContext{.key = "forces.surface_check",
+                       .value = "true",
+                       .expected = "false with a spinning body (the surface evaluations assume bodies at rest)",
+                       .detail = "body '" + b.name + "' has spin_rad_s"});
     log::info("body '{}': {} triangles, volume {:.4g} m^3 (mesh units), {} shell(s)", b.name, mesh.triangles.size(),
               s.bodies.back().report.signed_volume, s.bodies.back().report.shells.size());
   }

@@ -12,6 +12,8 @@
 //   alpha_ref_deg, beta_ref_deg attitude: both given → R = body_to_cfd(α_ref, β_ref) (core/frames);
 //                               absent → R = identity (mesh already in CFD axes)
 //   reference_point_m = [0,0,0] moment reference (cg) in body axes, m (after scaling)
+//   spin_rad_s = [0, 0, 0]      the surface moves at spin × (x − reference point), CFD axes, rad/s;
+//                               the shape stays (a body of revolution spinning about its axis)
 //
 //   [les]
 //   model = "none"              "none" (DNS), "vreman", "dynamic-vreman"
@@ -57,7 +59,8 @@ struct BodyCase {
   std::string name;
   std::filesystem::path mesh;  // resolved against the case folder
   BodyPlacement placement;
-  std::string where;  // "case.toml:12" of the [[body]] table, for messages
+  Eigen::Vector3d spin = Eigen::Vector3d::Zero();  // rad/s, CFD axes
+  std::string where;                               // "case.toml:12" of the [[body]] table, for messages
 };
 
 struct LesCase {

@@ -44,8 +44,9 @@ DirectForcing::DirectForcing(const Grid& g, const std::vector<ImmersedBody>& bod
           if (!body) continue;
           const int idx[3] = {i, j, k};
           const double volume = g.metrics[d].h()[idx[d]] * g.axes[a].width(idx[a]) * g.axes[c].width(idx[c]);
-          const Eigen::Vector3d arm = face_position(g, d, i, j, k) - bodies[body - 1u].reference_point;
-          faces_.push_back(SolidFace{d, i, j, k, body - 1, volume, arm});
+          const ImmersedBody& b = bodies[body - 1u];
+          const Eigen::Vector3d arm = face_position(g, d, i, j, k) - b.reference_point;
+          faces_.push_back(SolidFace{d, i, j, k, body - 1, volume, arm, b.spin.cross(arm)[d]});
         }
   }
 }
@@ -72,14 +73,14 @@ void DirectForcing::apply(const Grid&, const ForcingStage& st, VelocityField& u,
     }
   for (const auto& f : faces_) {
     double& v = u[f.d](f.i, f.j, f.k);
-    const double removed = v * f.volume;  // m^4/s: momentum per unit density the body takes from the fluid
+    const double removed = (v - f.velocity) * f.volume;  // m^4/s: momentum per unit density the body takes
     auto& load = loads[static_cast<std::size_t>(f.body)];
     load.momentum[static_cast<std::size_t>(f.d)] += removed;
     Eigen::Vector3d dm = Eigen::Vector3d::Zero();
     dm[f.d] = removed;
     const Eigen::Vector3d dl = f.arm.cross(dm);
     for (int c = 0; c < 3; ++c) load.angular_momentum[static_cast<std::size_t>(c)] += dl[c];
-    v = 0.0;  // the body's velocity
+    v = f.velocity;
   }
 }
 
@@ -90,6 +91,19 @@ void impose_bodies(const SolidMask& mask, VelocityField& u) {
       for (int j = 0; j < mask.n[1]; ++j)
         for (int i = 0; i < mask.n[0]; ++i)
           if (fb[mask.index(i, j, k)]) u[d](i, j, k) = 0.0;
+  }
+}
+
+void impose_bodies(const Grid& g, const std::vector<ImmersedBody>& bodies, const SolidMask& mask, VelocityField& u) {
+  for (int d = 0; d < 3; ++d) {
+    const auto& fb = mask.face_body[static_cast<std::size_t>(d)];
+    for (int k = 0; k < mask.n[2]; ++k)
+      for (int j = 0; j < mask.n[1]; ++j)
+        for (int i = 0; i < mask.n[0]; ++i)
+          if (const std::uint8_t b = fb[mask.index(i, j, k)]) {
+            const ImmersedBody& body = bodies[b - 1u];
+            u[d](i, j, k) = body.spin.cross(face_position(g, d, i, j, k) - body.reference_point)[d];
+          }
   }
 }
 

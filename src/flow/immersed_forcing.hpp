@@ -2,8 +2,9 @@
 // Direct forcing of immersed bodies and their loads.
 //
 // DirectForcing (a ForcingHook, flow/hooks.hpp): on every solid face of the stair-step mask the
-// predicted velocity u* is set to the body velocity (zero: bodies are fixed) before the pressure
-// projection of the whole box, and the momentum removed, Σ u*_face V_face (V_face = h_d w_a w_b, the
+// predicted velocity u* is set to the body velocity u_b (zero for a body at rest; spin × (x − x_ref)
+// for a spinning one, ImmersedBody::spin) before the pressure projection of the whole box, and the
+// momentum removed, Σ (u* − u_b)_face V_face (V_face = h_d w_a w_b, the
 // staggered control volume; m^4/s), and its moment about the body's reference point,
 // Σ (x_face − x_ref) × (u*_face V_face e_d) (m^5/s), are added to the body's accumulator. The solver
 // divides the per-step sums by dt: the time-averaged force on the body per unit density (m^4/s²),
@@ -78,6 +79,7 @@ class DirectForcing : public ForcingHook {
     int body;
     double volume;        // m^3
     Eigen::Vector3d arm;  // x_face − x_ref, m
+    double velocity;      // the body's velocity component d at the face, m/s
   };
   std::vector<std::string> names_;
   std::vector<SolidFace> faces_;
@@ -87,6 +89,8 @@ class DirectForcing : public ForcingHook {
 // Set the velocity of every solid face to zero (the body's), e.g. on the initial field before the
 // first projection, so that the first step's loads carry no start-up impulse.
 void impose_bodies(const SolidMask& mask, VelocityField& u);
+// The same with each body's own velocity (spin × (x − x_ref); zero at rest).
+void impose_bodies(const Grid& grid, const std::vector<ImmersedBody>& bodies, const SolidMask& mask, VelocityField& u);
 
 struct SurfaceLoad {
   std::string name;

@@ -73,8 +73,9 @@ struct FrameExemptFaces {
   bool empty() const { return flag[0].empty(); }
   bool exempt(int d, int i, int j, int k) const {
     return flag[d][static_cast<std::size_t>(i) +
-                   static_cast<std::size_t>(n[0]) * (static_cast<std::size_t>(j) +
-                                                     static_cast<std::size_t>(n[1]) * static_cast<std::size_t>(k))] != 0;
+                   static_cast<std::size_t>(n[0]) *
+                       (static_cast<std::size_t>(j) + static_cast<std::size_t>(n[1]) * static_cast<std::size_t>(k))] !=
+           0;
   }
 };
 
@@ -85,8 +86,8 @@ struct FrameExemptFaces {
 //   u_next_d += dt_gamma C_d.
 // u needs valid ghosts.
 void add_coriolis(const Block& block, const RotatingFrame& frame, const VelocityField& u,
-                  const std::array<Box, 3>& boxes, double dt_gamma, const FrameExemptFaces& exempt,
-                  VelocityField& r, VelocityField& u_next);
+                  const std::array<Box, 3>& boxes, double dt_gamma, const FrameExemptFaces& exempt, VelocityField& r,
+                  VelocityField& u_next);
 
 // p += ψ(x) at the block's cell centres (the true pressure from the modified one), m²/s².
 void add_frame_potential(const Block& block, const RotatingFrame& frame, const Vec3d& v_inf, Field& p);

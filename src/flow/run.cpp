@@ -381,7 +381,8 @@ RunResult run_flow_case(const RunOptions& opt) {
     log::info("restarted from {} at step {}, t = {} s", checkpoint.string(), solver.state().step, solver.state().time);
   } else {
     apply_initial_condition(c.initial, solver);
-    if (!imm.bodies.empty()) impose_bodies(imm.mask, solver.state().u);  // no start-up impulse in the loads
+    if (!imm.bodies.empty())
+      impose_bodies(solver.grid(), imm.bodies, imm.mask, solver.state().u);  // no start-up impulse in the loads
   }
   check_time_step(c, solver);
   log::info("pressure solver: {}", solver.pressure_method());

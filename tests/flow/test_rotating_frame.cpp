@@ -90,9 +90,8 @@ TEST(RotatingFrame, BodyOnTheAxisFeelsNoForce) {
   st.nu = 0.01;
   Grid grid({axis(16, -1, 1, false), axis(16, -1, 1, false), axis(8, -0.5, 0.5, true)});
   FlowSolver s(grid, bc, st);
-  std::vector<ImmersedBody> bodies{
-      place_body("ball", fast::mesh::uv_sphere<fast::frame::Body>(Eigen::Vector3d::Zero(), 0.4, 12, 24),
-                 BodyPlacement{})};
+  std::vector<ImmersedBody> bodies{place_body(
+      "ball", fast::mesh::uv_sphere<fast::frame::Body>(Eigen::Vector3d::Zero(), 0.4, 12, 24), BodyPlacement{})};
   const SolidMask mask = build_solid_mask(s.grid(), bodies);
   auto forcing = std::make_unique<DirectForcing>(s.grid(), bodies, mask);
   forcing->set_frame(s.grid(), bc.frame, bc.free_stream());
@@ -172,7 +171,8 @@ TEST(RotatingFrame, FarFieldOfAThroughFlowIsSteady) {
         for (int i = 0; i < g.n(0); ++i) err = std::max(err, std::abs(s.state().u[d](i, j, k) - far(d, i, j, k)));
   for (int k = 0; k < g.n(2); ++k)
     for (int j = 0; j < g.n(1); ++j)
-      for (int i = 0; i < g.n(0); ++i) plo = std::min(plo, s.state().p(i, j, k)), phi = std::max(phi, s.state().p(i, j, k));
+      for (int i = 0; i < g.n(0); ++i)
+        plo = std::min(plo, s.state().p(i, j, k)), phi = std::max(phi, s.state().p(i, j, k));
   EXPECT_LT(err, 1e-12);
   EXPECT_LT(phi - plo, 1e-11);
 }
@@ -254,11 +254,13 @@ velocity_m_s = [2.0, 0.0, 0.0]
 [boundary.x_max]
 type = "outflow"
 [boundary.y_min]
-type = ")" + sides +
+type = ")" +
+         sides +
          R"("
 velocity_m_s = [2.0, 0.0, 0.0]
 [boundary.y_max]
-type = ")" + sides +
+type = ")" +
+         sides +
          R"("
 velocity_m_s = [2.0, 0.0, 0.0]
 [boundary.z_min]
