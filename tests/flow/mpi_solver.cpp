@@ -122,6 +122,20 @@ TEST(MpiSolver, StretchedInflowOutflowMatchesTheWholeGrid) {
   });
 }
 
+// A rotating frame on a stretched grid: Coriolis term, far field V∞ − Ω × r on the inflow faces and
+// the true pressure p' + ψ, all from the block's own metrics.
+TEST(MpiSolver, RotatingFrameMatchesTheWholeGrid) {
+  BoundarySet bc;
+  for (auto& f : bc.faces) f = {BoundaryType::inflow, {1.0, 0.1, 0.0}};
+  bc.faces[1] = {BoundaryType::outflow, {}};
+  bc.frame.rotation = {0.1, 0.3, -0.2};
+  bc.frame.center = {0.5, 0.2, 0.4};
+  const Grid g({stretched_axis(12, 0.0, 1.06), stretched_axis(10, -0.5, 1.1), stretched_axis(9, 0.0, 0.95)});
+  run_and_compare("rotating", g, bc, 0.005, [](int c, double x, double y, double z) {
+    return c == 0 ? 1.0 + 0.1 * std::sin(3 * y) * std::cos(2 * z) : 0.05 * std::sin(2 * x + c);
+  });
+}
+
 // The case's initial condition with random noise: every rank draws the global sequence and keeps
 // its cells, so the projected field is the whole grid's whatever the decomposition.
 TEST(MpiSolver, NoisyInitialConditionIsTheWholeGrids) {
