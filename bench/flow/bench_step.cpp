@@ -10,7 +10,7 @@
 // in the same run, one FFTW forward + inverse 3-D real transform of the same size and a STREAM
 // triad, so that the numbers read as ratios that hold on any machine.
 //
-//   bench_step [--steps N] [--case tgv128|stretched|vreman|dynamic|all] [--threads 1,2] [--small]
+//   bench_step [--steps N] [--case tgv128|stretched|rotating|vreman|dynamic|all] [--threads 1,2] [--small]
 // (--small: 64^3 and 128 x 64 x 64, for a quick check). Prints a Markdown table.
 #include <fftw3.h>
 #include <omp.h>
@@ -145,6 +145,11 @@ Result run(const std::string& which, bool small, int threads, int steps) {
     for (int f = 2; f < 6; ++f) bc.faces[f] = {BoundaryType::free_slip, {}};
     ic.velocity = {1.0, 0.0, 0.0};
     ic.noise = 0.1;
+    if (which == "rotating") {  // the stretched case in a frame pitching at 0.05 rad/s about its middle
+      bc.frame.rotation = {0.0, 0.05, 0.0};
+      bc.frame.center = {0.5 * (g.axes[0].min() + g.axes[0].max()), 0.5 * (g.axes[1].min() + g.axes[1].max()),
+                         0.5 * (g.axes[2].min() + g.axes[2].max())};
+    }
   }
   const double rss0 = current_rss_bytes();
   FlowSolver s(g, bc, st);
@@ -197,7 +202,8 @@ int main(int argc, char** argv) {
       }
     } else {
       std::printf(
-          "usage: bench_step [--steps N] [--case tgv128|stretched|vreman|dynamic|all] [--threads 1,2] [--small]\n");
+          "usage: bench_step [--steps N] [--case tgv128|stretched|rotating|vreman|dynamic|all] [--threads 1,2] "
+          "[--small]\n");
       return 2;
     }
   }
@@ -207,7 +213,7 @@ int main(int argc, char** argv) {
       "growth) "
       "| FFTW r2c+c2r pair (ms) | pressure solve / FFTW pair | STREAM triad (GB/s) |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  for (const std::string c : {"tgv128", "stretched", "vreman", "dynamic"}) {
+  for (const std::string c : {"tgv128", "stretched", "rotating", "vreman", "dynamic"}) {
     if (which != "all" && which != c) continue;
     for (int t : threads) {
       Result r = run(c, small, t, steps);

@@ -15,7 +15,7 @@ namespace {
 
 // R and the fused update of component A along one row (j, k), i in [i0, i1): a branch-free
 // loop the compiler can vectorise; UseOld = false on the first RK stage (zeta = 0, r_old unread).
-template <int A, bool Variable, bool UseOld>
+template <int A, bool Variable, bool UseOld, bool Rotating>
 inline void rk_row(const double* const* up, const double* __restrict nup, double* __restrict r, double* __restrict un,
                    const std::ptrdiff_t* s, const double* const* W, const double* const* IW, const double* const* IH,
                    int i0, int i1, int j, int k, std::ptrdiff_t row, double nu, const RkStage& rk) {
@@ -37,6 +37,7 @@ inline void rk_row(const double* const* up, const double* __restrict nup, double
       v += kernels::diffusion_variable(ua, ub, uc, nup, o, sa, sb, sc, m);
     else
       v += kernels::diffusion_constant(ua, o, sa, sb, sc, m, nu);
+    if constexpr (Rotating) v += kernels::coriolis(ub, uc, o, sa, sb, sc, m, rk.coriolis_b, rk.coriolis_c);
     if constexpr (UseOld)
       un[o] = ua[o] + dg * v + push + dz * r[o];
     else
@@ -45,7 +46,7 @@ inline void rk_row(const double* const* up, const double* __restrict nup, double
   }
 }
 
-template <bool Variable, bool UseOld>
+template <bool Variable, bool UseOld, bool Rotating>
 void rk_all_stage(const Block& b, const VelocityField& u, const std::array<Box, 3>& boxes, double nu, const Field* nuf,
                   const std::array<RkStage, 3>& rk, VelocityField& rv, VelocityField& unv) {
   const double* up[3] = {u[0].view().p, u[1].view().p, u[2].view().p};
@@ -60,21 +61,21 @@ void rk_all_stage(const Block& b, const VelocityField& u, const std::array<Box, 
   const int hx = boxes[0].hi[0];  // nx, or nx - 1 when x is bounded
   for_each_row(b.interior(), [&](int j, int k, int, int) {
     const std::ptrdiff_t row = s[1] * j + s[2] * k;
-    rk_row<0, Variable, UseOld>(up, nup, r[0], un[0], s, W, IW, IH, 0, hx, j, k, row, nu, rk[0]);
+    rk_row<0, Variable, UseOld, Rotating>(up, nup, r[0], un[0], s, W, IW, IH, 0, hx, j, k, row, nu, rk[0]);
     if (j < boxes[1].hi[1])
-      rk_row<1, Variable, UseOld>(up, nup, r[1], un[1], s, W, IW, IH, 0, nx, j, k, row, nu, rk[1]);
+      rk_row<1, Variable, UseOld, Rotating>(up, nup, r[1], un[1], s, W, IW, IH, 0, nx, j, k, row, nu, rk[1]);
     if (k < boxes[2].hi[2])
-      rk_row<2, Variable, UseOld>(up, nup, r[2], un[2], s, W, IW, IH, 0, nx, j, k, row, nu, rk[2]);
+      rk_row<2, Variable, UseOld, Rotating>(up, nup, r[2], un[2], s, W, IW, IH, 0, nx, j, k, row, nu, rk[2]);
   });
 }
 
-template <bool Variable>
+template <bool Variable, bool Rotating>
 void rk_all(const Block& b, const VelocityField& u, const std::array<Box, 3>& boxes, double nu, const Field* nuf,
             const std::array<RkStage, 3>& rk, VelocityField& rv, VelocityField& unv) {
   if (rk[0].dt_zeta != 0.0)
-    rk_all_stage<Variable, true>(b, u, boxes, nu, nuf, rk, rv, unv);
+    rk_all_stage<Variable, true, Rotating>(b, u, boxes, nu, nuf, rk, rv, unv);
   else
-    rk_all_stage<Variable, false>(b, u, boxes, nu, nuf, rk, rv, unv);
+    rk_all_stage<Variable, false, Rotating>(b, u, boxes, nu, nuf, rk, rv, unv);
 }
 
 }  // namespace
@@ -82,10 +83,16 @@ void rk_all(const Block& b, const VelocityField& u, const std::array<Box, 3>& bo
 void momentum_rk_update_all(const Block& block, const VelocityField& u, const std::array<Box, 3>& boxes, double nu,
                             const Field* nu_field, const std::array<RkStage, 3>& rk, VelocityField& r_old,
                             VelocityField& u_next) {
-  if (nu_field)
-    rk_all<true>(block, u, boxes, nu, nu_field, rk, r_old, u_next);
+  bool rotating = false;
+  for (const auto& r : rk) rotating = rotating || r.coriolis_b != 0.0 || r.coriolis_c != 0.0;
+  if (nu_field && rotating)
+    rk_all<true, true>(block, u, boxes, nu, nu_field, rk, r_old, u_next);
+  else if (nu_field)
+    rk_all<true, false>(block, u, boxes, nu, nu_field, rk, r_old, u_next);
+  else if (rotating)
+    rk_all<false, true>(block, u, boxes, nu, nu_field, rk, r_old, u_next);
   else
-    rk_all<false>(block, u, boxes, nu, nu_field, rk, r_old, u_next);
+    rk_all<false, false>(block, u, boxes, nu, nu_field, rk, r_old, u_next);
 }
 
 }  // namespace fast::flow

@@ -55,6 +55,18 @@ inline double convection(const double* __restrict ua, const double* __restrict u
   return -(fa + fb + fc);
 }
 
+// Coriolis term −2 (Ω × ū)_a = cb ū_b + cc ū_c at the a-face (m/s^2; cb = 2 Ω_c, cc = −2 Ω_b):
+// ū_b, ū_c the four neighbouring faces of each, weighted as the convection interpolates them (each
+// cell's two faces by its width along a), which makes the term do no work, Σ V u·C = 0, on any
+// stretched grid, and exact for a linear field on a uniform one.
+inline double coriolis(const double* __restrict ub, const double* __restrict uc, std::ptrdiff_t o, std::ptrdiff_t sa,
+                       std::ptrdiff_t sb, std::ptrdiff_t sc, const MomentumMetrics& m, double cb, double cc) noexcept {
+  const double w0 = 0.25 * m.iha * m.wa0, w1 = 0.25 * m.iha * m.wa1;
+  const double vb = w0 * (ub[o] + ub[o - sb]) + w1 * (ub[o + sa] + ub[o + sa - sb]);
+  const double vc = w0 * (uc[o] + uc[o - sc]) + w1 * (uc[o + sa] + uc[o + sa - sc]);
+  return cb * vb + cc * vc;
+}
+
 // Diffusive term nu * Laplacian(u_a) for a constant kinematic viscosity nu (m^2/s) (m/s^2).
 inline double diffusion_constant(const double* __restrict ua, std::ptrdiff_t o, std::ptrdiff_t sa, std::ptrdiff_t sb,
                                  std::ptrdiff_t sc, const MomentumMetrics& m, double nu) noexcept {

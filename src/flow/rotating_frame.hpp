@@ -64,30 +64,33 @@ inline std::array<std::array<double, 3>, 3> frame_gradient(const Vec3d& omega) {
   return {{{0.0, omega[2], -omega[1]}, {-omega[2], 0.0, omega[0]}, {omega[1], -omega[0], 0.0}}};
 }
 
-// Faces the Coriolis term leaves out (the solid faces of immersed bodies: their velocity is the body's),
-// per component in the layout of SolidMask::face_body (flow/immersed_bodies.hpp): flag[d][i + nx (j
-// + ny k)] for the high-d face of cell (i, j, k). Empty: none (one rank only).
+// Faces the Coriolis term leaves out (the solid faces of immersed bodies: their velocity is the
+// body's), per component in the layout of SolidMask::face_body (flow/immersed_bodies.hpp):
+// flag[d][i + nx (j + ny k)] for the high-d face of cell (i, j, k). Empty: none (one rank only).
 struct FrameExemptFaces {
   std::array<int, 3> n{};
   std::array<std::vector<std::uint8_t>, 3> flag;
   bool empty() const { return flag[0].empty(); }
-  bool exempt(int d, int i, int j, int k) const {
-    return flag[d][static_cast<std::size_t>(i) +
-                   static_cast<std::size_t>(n[0]) *
-                       (static_cast<std::size_t>(j) + static_cast<std::size_t>(n[1]) * static_cast<std::size_t>(k))] !=
-           0;
+  // The flagged faces as {d, i, j, k}.
+  std::vector<std::array<int, 4>> list() const {
+    std::vector<std::array<int, 4>> out;
+    if (empty()) return out;
+    for (int d = 0; d < 3; ++d)
+      for (int k = 0, c = 0; k < n[2]; ++k)
+        for (int j = 0; j < n[1]; ++j)
+          for (int i = 0; i < n[0]; ++i, ++c)
+            if (flag[d][static_cast<std::size_t>(c)]) out.push_back({d, i, j, k});
+    return out;
   }
 };
 
-// The Coriolis term in one Runge–Kutta stage, after the explicit update (flow/solver.hpp): on the
-// faces of boxes[d] (the update boxes) except exempt ones,
-//   C_d = −2 (Ω × ū)_d of u = u_{k−1} (ū: the other components interpolated linearly to the face;
-//         exact for a linear field);  r_d += C_d (so that R_{k−1} of the next stage includes it);
-//   u_next_d += dt_gamma C_d.
-// u needs valid ghosts.
-void add_coriolis(const Block& block, const RotatingFrame& frame, const VelocityField& u,
-                  const std::array<Box, 3>& boxes, double dt_gamma, const FrameExemptFaces& exempt, VelocityField& r,
-                  VelocityField& u_next);
+// The Coriolis term is part of the momentum kernel (RkStage::coriolis_b/c, flow/momentum.hpp).
+// undo_coriolis takes it back on the listed faces {d, i, j, k} (the solid faces, which hold the
+// body's velocity: there it would only enter the loads): r_d −= C_d, u_next_d −= dt_gamma C_d,
+// with C_d of u = u_{k−1} as the kernel computes it.
+void undo_coriolis(const Block& block, const RotatingFrame& frame, const VelocityField& u,
+                   const std::vector<std::array<int, 4>>& faces, double dt_gamma, VelocityField& r,
+                   VelocityField& u_next);
 
 // p += ψ(x) at the block's cell centres (the true pressure from the modified one), m²/s².
 void add_frame_potential(const Block& block, const RotatingFrame& frame, const Vec3d& v_inf, Field& p);

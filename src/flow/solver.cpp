@@ -151,10 +151,12 @@ void FlowSolver::stage(int k, double dt) {
   std::array<RkStage, 3> rk;
   for (int d = 0; d < 3; ++d) {
     boxes[d] = update_box(block_, d);
-    rk[d] = RkStage{dt * rk3::gamma[k], dt * rk3::zeta[k], alpha * dt * settings_.body_force[d]};
+    const auto& om = bc_.frame.rotation;
+    rk[d] = RkStage{dt * rk3::gamma[k], dt * rk3::zeta[k], alpha * dt * settings_.body_force[d], 2.0 * om[(d + 2) % 3],
+                    -2.0 * om[(d + 1) % 3]};
   }
   momentum_rk_update_all(block_, u, boxes, settings_.nu, nuf, rk, rhs_, u_next_);
-  if (bc_.frame.active()) add_coriolis(block_, bc_.frame, u, boxes, dt * rk3::gamma[k], frame_exempt_, rhs_, u_next_);
+  if (!frame_exempt_.empty()) undo_coriolis(block_, bc_.frame, u, frame_exempt_, dt * rk3::gamma[k], rhs_, u_next_);
   for (int d = 0; d < 3; ++d) std::swap(u[d], u_next_[d]);
   timings_.momentum_s += seconds_since(t0);
   t0 = clock_type::now();

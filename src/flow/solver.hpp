@@ -102,7 +102,7 @@ class FlowSolver {
   void set_eddy_viscosity(std::unique_ptr<EddyViscosityModel> model);
   void set_forcing(std::unique_ptr<ForcingHook> hook);
   // Faces the rotating frame's Coriolis term leaves out (flow/rotating_frame.hpp): the bodies' solid faces.
-  void set_frame_exempt_faces(FrameExemptFaces faces) { frame_exempt_ = std::move(faces); }
+  void set_frame_exempt_faces(const FrameExemptFaces& faces) { frame_exempt_ = faces.list(); }
   // Forces on the bodies of the forcing hook over the last step: momentum / dt (m^4/s^2 per unit
   // density; multiply by density for N), one entry per body.
   const std::vector<BodyLoad>& last_loads() const { return loads_; }
@@ -167,7 +167,7 @@ class FlowSolver {
   std::unique_ptr<EddyViscosityModel> nu_model_;
   std::unique_ptr<ForcingHook> forcing_;
   std::vector<BodyLoad> loads_;
-  FrameExemptFaces frame_exempt_;
+  std::vector<std::array<int, 4>> frame_exempt_;  // solid faces {d, i, j, k} without the Coriolis term
   StepTimings timings_;
 };
 

@@ -12,6 +12,7 @@
 #include "flow/case.hpp"
 #include "flow/immersed_bodies.hpp"
 #include "flow/immersed_forcing.hpp"
+#include "flow/momentum.hpp"
 #include "flow/rotating_frame.hpp"
 #include "flow/sgs_models.hpp"
 #include "flow/solver.hpp"
@@ -175,6 +176,46 @@ TEST(RotatingFrame, FarFieldOfAThroughFlowIsSteady) {
         plo = std::min(plo, s.state().p(i, j, k)), phi = std::max(phi, s.state().p(i, j, k));
   EXPECT_LT(err, 1e-12);
   EXPECT_LT(phi - plo, 1e-11);
+}
+
+// The Coriolis term of the momentum kernel does no work on any grid: Σ V_face u·C = 0 for a random
+// field on a stretched periodic grid (C from the kernel with and without Ω).
+TEST(RotatingFrame, CoriolisTermDoesNoWork) {
+  const Grid g({axis(10, 0, 1, true, 0.4), axis(8, 0, 1, true, -0.3), axis(6, 0, 1, true, 0.2)});
+  BoundarySet bc;  // periodic
+  const Block b = whole_block(g, bc);
+  VelocityField u(b.local, 1), r(b.local, 1), with(b.local, 1), without(b.local, 1);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> noise(-1.0, 1.0);
+  for (int d = 0; d < 3; ++d)
+    for (int k = 0; k < 6; ++k)
+      for (int j = 0; j < 8; ++j)
+        for (int i = 0; i < 10; ++i) u[d](i, j, k) = noise(rng);
+  apply_velocity_boundaries(b, bc, u);
+  const Vec3d om{0.3, -1.1, 0.7};
+  std::array<Box, 3> boxes;
+  std::array<RkStage, 3> rk0, rk1;
+  for (int d = 0; d < 3; ++d) {
+    boxes[d] = update_box(b, d);
+    rk0[d] = RkStage{1.0, 0.0, 0.0};
+    rk1[d] = RkStage{1.0, 0.0, 0.0, 2.0 * om[(d + 2) % 3], -2.0 * om[(d + 1) % 3]};
+  }
+  momentum_rk_update_all(b, u, boxes, 0.01, nullptr, rk0, r, without);
+  momentum_rk_update_all(b, u, boxes, 0.01, nullptr, rk1, r, with);
+  double work = 0, scale = 0;
+  for (int d = 0; d < 3; ++d)
+    for (int k = 0; k < 6; ++k)
+      for (int j = 0; j < 8; ++j)
+        for (int i = 0; i < 10; ++i) {
+          const int idx[3] = {i, j, k};
+          const double v = g.metrics[d].h()[idx[d]] * g.axes[(d + 1) % 3].width(idx[(d + 1) % 3]) *
+                           g.axes[(d + 2) % 3].width(idx[(d + 2) % 3]);
+          const double c = with[d](i, j, k) - without[d](i, j, k);
+          work += v * u[d](i, j, k) * c;
+          scale += v * std::abs(u[d](i, j, k) * c);
+        }
+  EXPECT_GT(scale, 0.1);
+  EXPECT_LT(std::abs(work), 1e-13 * scale);
 }
 
 // The inflow face takes V∞ − Ω × r at each face slot, normal and tangential (through the ghost).
