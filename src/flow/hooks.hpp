@@ -61,6 +61,8 @@ class ForcingHook {
   // `loads` (one entry per body, in the order of bodies()).
   virtual void apply(const Grid& grid, const ForcingStage& stage, VelocityField& u_star,
                      std::vector<BodyLoad>& loads) = 0;
+  // Whether the hook works on a rank's block of the grid (u_star local; loads summed over ranks).
+  virtual bool runs_on_blocks() const { return false; }
 };
 
 }  // namespace fast::flow

@@ -154,7 +154,7 @@ ImmersedSetup setup_immersed(const ImmersedCase& c, FlowSolver& solver) {
       s.surface_check = hook.get();
       solver.set_forcing(std::move(hook));
     } else {
-      auto hook = std::make_unique<DirectForcing>(solver.grid(), s.bodies, s.mask);
+      auto hook = std::make_unique<DirectForcing>(solver.grid(), s.bodies, s.mask, &solver.block());
       hook->set_frame(solver.grid(), bc.frame, bc.free_stream());
       solver.set_forcing(std::move(hook));
     }

@@ -31,9 +31,15 @@ void check_mask(const Grid& g, const std::vector<ImmersedBody>& bodies, const So
 
 }  // namespace
 
-DirectForcing::DirectForcing(const Grid& g, const std::vector<ImmersedBody>& bodies, const SolidMask& mask) {
+DirectForcing::DirectForcing(const Grid& g, const std::vector<ImmersedBody>& bodies, const SolidMask& mask,
+                             const Block* block) {
   check_mask(g, bodies, mask);
   for (const auto& b : bodies) names_.push_back(b.name);
+  const std::array<int, 3> lo = block ? block->offset : std::array<int, 3>{0, 0, 0};
+  const std::array<int, 3> n = block ? block->local : std::array<int, 3>{g.n(0), g.n(1), g.n(2)};
+  auto mine = [&](int i, int j, int k) {
+    return i >= lo[0] && i < lo[0] + n[0] && j >= lo[1] && j < lo[1] + n[1] && k >= lo[2] && k < lo[2] + n[2];
+  };
   for (int d = 0; d < 3; ++d) {
     const auto& fb = mask.face_body[static_cast<std::size_t>(d)];
     const int a = (d + 1) % 3, c = (d + 2) % 3;
@@ -41,12 +47,13 @@ DirectForcing::DirectForcing(const Grid& g, const std::vector<ImmersedBody>& bod
       for (int j = 0; j < g.n(1); ++j)
         for (int i = 0; i < g.n(0); ++i) {
           const std::uint8_t body = fb[mask.index(i, j, k)];
-          if (!body) continue;
+          if (!body || !mine(i, j, k)) continue;
           const int idx[3] = {i, j, k};
           const double volume = g.metrics[d].h()[idx[d]] * g.axes[a].width(idx[a]) * g.axes[c].width(idx[c]);
           const ImmersedBody& b = bodies[body - 1u];
           const Eigen::Vector3d arm = face_position(g, d, i, j, k) - b.reference_point;
-          faces_.push_back(SolidFace{d, i, j, k, body - 1, volume, arm, b.spin.cross(arm)[d]});
+          faces_.push_back(
+              SolidFace{d, i - lo[0], j - lo[1], k - lo[2], body - 1, volume, arm, b.spin.cross(arm)[d], i, j, k});
         }
   }
 }
@@ -57,7 +64,7 @@ void DirectForcing::set_frame(const Grid& g, const RotatingFrame& frame, const V
   if (!frame.active()) return;
   for (const auto& f : faces_) {
     Eigen::Vector3d push = Eigen::Vector3d::Zero();
-    push[f.d] = -frame_potential_gradient(g, frame, v_inf, f.d, f.i, f.j, f.k) * f.volume;
+    push[f.d] = -frame_potential_gradient(g, frame, v_inf, f.d, f.gi, f.gj, f.gk) * f.volume;
     frame_force_[static_cast<std::size_t>(f.body)] += push;
     frame_moment_[static_cast<std::size_t>(f.body)] += f.arm.cross(push);
   }
@@ -94,15 +101,18 @@ void impose_bodies(const SolidMask& mask, VelocityField& u) {
   }
 }
 
-void impose_bodies(const Grid& g, const std::vector<ImmersedBody>& bodies, const SolidMask& mask, VelocityField& u) {
+void impose_bodies(const Block& block, const Grid& g, const std::vector<ImmersedBody>& bodies, const SolidMask& mask,
+                   VelocityField& u) {
+  const auto& o = block.offset;
   for (int d = 0; d < 3; ++d) {
     const auto& fb = mask.face_body[static_cast<std::size_t>(d)];
-    for (int k = 0; k < mask.n[2]; ++k)
-      for (int j = 0; j < mask.n[1]; ++j)
-        for (int i = 0; i < mask.n[0]; ++i)
-          if (const std::uint8_t b = fb[mask.index(i, j, k)]) {
+    for (int k = 0; k < block.n(2); ++k)
+      for (int j = 0; j < block.n(1); ++j)
+        for (int i = 0; i < block.n(0); ++i)
+          if (const std::uint8_t b = fb[mask.index(o[0] + i, o[1] + j, o[2] + k)]) {
             const ImmersedBody& body = bodies[b - 1u];
-            u[d](i, j, k) = body.spin.cross(face_position(g, d, i, j, k) - body.reference_point)[d];
+            const Eigen::Vector3d x = face_position(g, d, o[0] + i, o[1] + j, o[2] + k);
+            u[d](i, j, k) = body.spin.cross(x - body.reference_point)[d];
           }
   }
 }

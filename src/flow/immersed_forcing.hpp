@@ -60,7 +60,11 @@ namespace fast::flow {
 
 class DirectForcing : public ForcingHook {
  public:
-  DirectForcing(const Grid& grid, const std::vector<ImmersedBody>& bodies, const SolidMask& mask);
+  // The solid faces of the whole grid's mask; with a block (flow/block.hpp), only those this block
+  // owns, at its local indices (the loads are per-rank shares that the solver sums over ranks).
+  DirectForcing(const Grid& grid, const std::vector<ImmersedBody>& bodies, const SolidMask& mask,
+                const Block* block = nullptr);
+  bool runs_on_blocks() const override { return true; }
   std::string name() const override { return "direct-forcing"; }
   std::vector<std::string> bodies() const override { return names_; }
   void apply(const Grid& grid, const ForcingStage& stage, VelocityField& u_star, std::vector<BodyLoad>& loads) override;
@@ -80,6 +84,7 @@ class DirectForcing : public ForcingHook {
     double volume;        // m^3
     Eigen::Vector3d arm;  // x_face − x_ref, m
     double velocity;      // the body's velocity component d at the face, m/s
+    int gi, gj, gk;       // the face's global index
   };
   std::vector<std::string> names_;
   std::vector<SolidFace> faces_;
@@ -89,8 +94,10 @@ class DirectForcing : public ForcingHook {
 // Set the velocity of every solid face to zero (the body's), e.g. on the initial field before the
 // first projection, so that the first step's loads carry no start-up impulse.
 void impose_bodies(const SolidMask& mask, VelocityField& u);
-// The same with each body's own velocity (spin × (x − x_ref); zero at rest).
-void impose_bodies(const Grid& grid, const std::vector<ImmersedBody>& bodies, const SolidMask& mask, VelocityField& u);
+// The same with each body's own velocity (spin × (x − x_ref); zero at rest), on the faces of the
+// block (u holds the block's cells; the mask is the whole grid's).
+void impose_bodies(const Block& block, const Grid& grid, const std::vector<ImmersedBody>& bodies, const SolidMask& mask,
+                   VelocityField& u);
 
 struct SurfaceLoad {
   std::string name;

@@ -324,9 +324,8 @@ nlohmann::json summary_json(const FlowCase& c, const FlowSolver& solver, const R
 // The cases the solver does not run on several ranks yet: one InputError line naming the key.
 void check_several_ranks(const FlowCase& c, int ranks) {
   const std::string why = fmt::format(" on {} MPI ranks (they run on one rank so far)", ranks);
-  if (!c.immersed.bodies.empty())
-    throw InputError(
-        ErrorContext{.file = c.immersed.bodies.front().where, .key = "body", .expected = "no immersed bodies" + why});
+  if (c.immersed.forces.surface_check)
+    throw InputError(ErrorContext{.key = "forces.surface_check", .value = "true", .expected = "false" + why});
   if (c.immersed.les.model != LesCase::Model::none)
     throw InputError(
         ErrorContext{.key = "les.model",
@@ -381,8 +380,10 @@ RunResult run_flow_case(const RunOptions& opt) {
     log::info("restarted from {} at step {}, t = {} s", checkpoint.string(), solver.state().step, solver.state().time);
   } else {
     apply_initial_condition(c.initial, solver);
-    if (!imm.bodies.empty())
-      impose_bodies(solver.grid(), imm.bodies, imm.mask, solver.state().u);  // no start-up impulse in the loads
+    if (!imm.bodies.empty()) {  // no start-up impulse in the loads
+      impose_bodies(solver.block(), solver.grid(), imm.bodies, imm.mask, solver.state().u);
+      solver.apply_boundaries();
+    }
   }
   check_time_step(c, solver);
   log::info("pressure solver: {}", solver.pressure_method());

@@ -86,14 +86,27 @@ void FlowSolver::set_eddy_viscosity(std::unique_ptr<EddyViscosityModel> model) {
 }
 
 void FlowSolver::set_forcing(std::unique_ptr<ForcingHook> hook) {
-  if (hook && block_.reducer.ranks() > 1)
+  if (hook && block_.reducer.ranks() > 1 && !hook->runs_on_blocks())
     throw InputError(ErrorContext{.key = "body",
                                   .value = hook->name(),
-                                  .expected = "no immersed bodies on several MPI ranks (they run on one rank so far)"});
+                                  .expected = "a forcing that runs on MPI blocks (this one runs on one rank)"});
   forcing_ = std::move(hook);
   loads_.clear();
   if (forcing_)
     for (const auto& name : forcing_->bodies()) loads_.push_back(BodyLoad{.name = name});
+}
+
+void FlowSolver::set_frame_exempt_faces(const FrameExemptFaces& faces) {
+  frame_exempt_.clear();
+  const auto& o = block_.offset;
+  for (auto f : faces.list()) {
+    bool mine = true;
+    for (int d = 0; d < 3; ++d) {
+      f[d + 1] -= o[d];
+      mine = mine && f[d + 1] >= 0 && f[d + 1] < block_.local[d];
+    }
+    if (mine) frame_exempt_.push_back(f);
+  }
 }
 
 void FlowSolver::fill_viscosity() {
@@ -116,6 +129,10 @@ void FlowSolver::fill_effective_viscosity() {
   auto t = nu_t_.view();
   for_each(block_.interior(), [&](int i, int j, int k) { e(i, j, k) = nu + t(i, j, k); });
   fill_scalar_ghosts(block_, bc_, nu_eff_);
+}
+
+void FlowSolver::apply_boundaries() {
+  apply_velocity_boundaries(block_, bc_, state_.u);
 }
 
 void FlowSolver::project_initial() {

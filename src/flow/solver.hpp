@@ -102,7 +102,8 @@ class FlowSolver {
   void set_eddy_viscosity(std::unique_ptr<EddyViscosityModel> model);
   void set_forcing(std::unique_ptr<ForcingHook> hook);
   // Faces the rotating frame's Coriolis term leaves out (flow/rotating_frame.hpp): the bodies' solid faces.
-  void set_frame_exempt_faces(const FrameExemptFaces& faces) { frame_exempt_ = faces.list(); }
+  // The faces are the whole grid's; the solver keeps those of its block.
+  void set_frame_exempt_faces(const FrameExemptFaces& faces);
   // Forces on the bodies of the forcing hook over the last step: momentum / dt (m^4/s^2 per unit
   // density; multiply by density for N), one entry per body.
   const std::vector<BodyLoad>& last_loads() const { return loads_; }
@@ -123,6 +124,10 @@ class FlowSolver {
   // Apply the boundary conditions to the current velocity, balance the outflow and project it onto
   // divergence-free fields (for initial conditions). The pressure is not changed.
   void project_initial();
+
+  // Apply the boundary conditions and halo exchange to the current velocity (after editing it, e.g.
+  // impose_bodies()), so that every ghost holds what the block's neighbours and the faces say.
+  void apply_boundaries();
 
   // Time-step limits from the current velocity; the dt the next step() without argument would take.
   StepLimits limits() const;

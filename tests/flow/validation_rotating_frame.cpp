@@ -77,7 +77,7 @@ Loads spinning_sphere(bool turning, double a, const Eigen::Vector3d& omega, doub
           for (int e = 0; e < 3; ++e) x[e] = e == d ? g.axes[e].faces[idx[e] + 1] : g.axes[e].centre(idx[e]);
           s.state().u[d](i, j, k) = bc.far_field(x)[d];
         }
-  impose_bodies(g, bodies, mask, s.state().u);
+  impose_bodies(s.block(), g, bodies, mask, s.state().u);
   s.project_initial();
   Loads out;
   int samples = 0;
@@ -160,7 +160,7 @@ TEST(RotatingFrameValidation, StokesTorqueOfASpinningSphere) {
 // the turning frame, of the surface's motion in the inertial one; docs/validation/rates.md): the
 // test compares each frame's Richardson estimate (second order) from 8 and 12 cells/D, and C_d per grid.
 TEST(RotatingFrameValidation, SphereSpinningAboutTheStreamSameInBothFrames) {
-  const double a = 0.5, v = 1.0, nu = 0.02;  // Re = V D / ν = 50
+  const double a = 0.5, v = 1.0, nu = 0.02;                  // Re = V D / ν = 50
   const Eigen::Vector3d omega(0.5 * 2 * v / (2 * a), 0, 0);  // Ω* = Ω D / (2 V) = 0.5
   const std::array<double, 6> box{-1.5, 4.0, -1.5, 1.5, -1.5, 1.5};
   const double q_s = 0.5 * v * v * pi * a * a;
@@ -169,9 +169,10 @@ TEST(RotatingFrameValidation, SphereSpinningAboutTheStreamSameInBothFrames) {
   for (int n : cells) {
     const Loads rot = spinning_sphere(true, a, omega, v, nu, n, box, 8.0);
     const Loads ine = spinning_sphere(false, a, omega, v, nu, n, box, 8.0);
-    std::printf("Re 50, Ω* 0.5, %d cells/D: C_d %.4f / %.4f, C_Mx (D) %.5f / %.5f (rotating / inertial; %.1f s, %.1f s)\n",
-                n, rot.force.x() / q_s, ine.force.x() / q_s, rot.moment.x() / (q_s * 2 * a),
-                ine.moment.x() / (q_s * 2 * a), rot.seconds, ine.seconds);
+    std::printf(
+        "Re 50, Ω* 0.5, %d cells/D: C_d %.4f / %.4f, C_Mx (D) %.5f / %.5f (rotating / inertial; %.1f s, %.1f s)\n", n,
+        rot.force.x() / q_s, ine.force.x() / q_s, rot.moment.x() / (q_s * 2 * a), ine.moment.x() / (q_s * 2 * a),
+        rot.seconds, ine.seconds);
     record("sphere-spin-re50", "C_d rotating / inertial", rot.force.x() / ine.force.x(), 1.0, 0.02,
            "the same problem in the inertial frame", std::to_string(n) + " cells/D");
     EXPECT_NEAR(rot.force.x() / ine.force.x(), 1.0, 0.02) << n;
