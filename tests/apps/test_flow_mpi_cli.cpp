@@ -429,7 +429,8 @@ TEST(FlowMpiCli, BadInputOnSeveralRanksIsOneLineAndWritesNothing) {
   };
   const std::string sphere = std::string(FAST_SOURCE_DIR) + "/examples/validation/sphere-re100/case.toml";
   for (const Bad& bad :
-       {Bad{"--set grid.x.colls=3", "grid.x.colls", 2}, Bad{"", "body: expected no immersed bodies", 2, sphere},
+       {Bad{"--set grid.x.colls=3", "grid.x.colls", 2},
+        Bad{"--set forces.surface_check=true", "forces.surface_check", 2, sphere},
         Bad{"--set les.model=\\\"vreman\\\"", "les.model", 2}, Bad{"--set statistics.every=2", "statistics", 2},
         Bad{"--ranks-layout 3x1", "parallel.pencils", 2}, Bad{"--ranks-layout 2by1", "--ranks-layout", 2},
         Bad{"--restart", "--restart", 2}}) {
