@@ -27,6 +27,10 @@
 #include "core/frames.hpp"
 #include "mesh/triangle_mesh.hpp"
 
+namespace fast::manikin {
+class ManikinModel;
+}
+
 namespace fast::aero {
 
 struct BodyPart {
@@ -69,6 +73,10 @@ AeroConfiguration load_configuration_file(const std::filesystem::path& file);
 // "manikin", each equipment item as a part named after it; reference geometry default_reference()).
 // InputError naming the known manikins when there is no such manikin.
 AeroConfiguration load_configuration(const std::string& manikin, const std::filesystem::path& database);
+// The same for a manikin built in memory (not saved, e.g. the working manikin of fast gui), named
+// `name` in the test; `source` says where it came from.
+AeroConfiguration aero_configuration(const manikin::ManikinModel& model, const std::string& name,
+                                     const std::string& source);
 
 // The snapshot of a configuration stored with a test (JSON: name, source, mass, inertia, reference,
 // per part its name, triangle count and bounding box in body axes).

@@ -19,10 +19,15 @@ AeroConfiguration load_configuration(const std::string& manikin, const std::file
   // A saved manikin: built, posed and equipped by the manikin module, in body axes.
   db::Database db = manikin::open_manikin_database(database);
   const manikin::ManikinModel model = manikin::load_manikin(db, manikin);
+  return aero_configuration(model, manikin, fmt::format("manikin {} in {}", manikin, database.string()));
+}
+
+AeroConfiguration aero_configuration(const manikin::ManikinModel& model, const std::string& name,
+                                     const std::string& source) {
   manikin::AeroManikin am = manikin::aero_manikin(model);
   AeroConfiguration c;
-  c.name = manikin;
-  c.source = fmt::format("manikin {} in {}", manikin, database.string());
+  c.name = name;
+  c.source = source;
   c.parts.push_back({"manikin", std::move(am.body)});
   for (std::size_t k = 0; k < am.equipment.size(); ++k) {
     std::string name =

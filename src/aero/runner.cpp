@@ -213,16 +213,43 @@ std::string progress_text(int total, int finished, int failed, const std::vector
   return s;
 }
 
+double RunnerProgress::fraction() const {
+  double done = succeeded + failed;
+  if (running)
+    for (const auto& r : *running)
+      if (r.fraction) done += std::clamp(*r.fraction, 0.0, 1.0);
+  return total > 0 ? std::min(done / total, 1.0) : 1.0;
+}
+
 RunnerSummary run_jobs(Executor& ex, const std::vector<Job>& jobs, const RunnerCallbacks& cb, const RunnerOptions& o) {
   RunnerSummary sum;
   const auto t0 = clock::now();
   auto last_report = t0;
+  auto last_progress = t0;
+  std::map<std::int64_t, std::pair<Job, clock::time_point>> active;
+  const int total = static_cast<int>(jobs.size());
+  auto running_states = [&] {
+    std::vector<RunningJobState> states;
+    for (const auto& [id, a] : active)
+      states.push_back(
+          {a.first.label, seconds_since(a.second), cb.fraction_done ? cb.fraction_done(a.first) : std::nullopt});
+    return states;
+  };
+  auto progress = [&] {
+    if (!o.on_progress) return;
+    last_progress = clock::now();
+    std::vector<RunningJobState> states = running_states();
+    o.on_progress(RunnerProgress{.total = total,
+                                 .succeeded = sum.succeeded,
+                                 .failed = sum.failed,
+                                 .interrupted = sum.interrupted,
+                                 .running = &states,
+                                 .elapsed_s = seconds_since(t0)});
+  };
   std::size_t next = 0;
   bool stopping = false;
-  std::map<std::int64_t, std::pair<Job, clock::time_point>> active;
   double total_run_s = 0;
   int timed_runs = 0;
-  const int total = static_cast<int>(jobs.size());
   auto finish = [&](const JobResult& r) {
     auto it = active.find(r.id);
     const Job job = it != active.end() ? it->second.first : Job{.id = r.id};
@@ -243,9 +270,11 @@ RunnerSummary run_jobs(Executor& ex, const std::vector<Job>& jobs, const RunnerC
       log::info("run {} interrupted: resumable", job.label);
     else
       log::warn("run {} failed: {}", job.label, r.reason);
+    progress();
   };
+  progress();
   while ((next < jobs.size() && !stopping) || ex.running() > 0) {
-    if (!stopping && stop_requested()) {
+    if (!stopping && (stop_requested() || (o.stop && o.stop()))) {
       stopping = true;
       log::warn("stop requested: waiting for {} running run(s) to checkpoint and stop; no new runs start",
                 ex.running());
@@ -280,10 +309,12 @@ RunnerSummary run_jobs(Executor& ex, const std::vector<Job>& jobs, const RunnerC
         JobResult r{.id = j.id, .reason = e.what()};
         ++sum.failed;
         if (cb.on_finish) cb.on_finish(j, r);
+        progress();
         continue;
       }
       if (const std::string h = ex.handle(j.id); !h.empty() && cb.on_submitted) cb.on_submitted(j, h);
       active[j.id] = {j, clock::now()};
+      progress();
     }
     if (o.look_once && next == jobs.size() && !stopping) {
       stopping = true;  // the jobs that have already ended are reported, the others left running
@@ -293,12 +324,10 @@ RunnerSummary run_jobs(Executor& ex, const std::vector<Job>& jobs, const RunnerC
       continue;
     }
     if (auto r = ex.wait_one(o.poll_s)) finish(*r);
+    if (seconds_since(last_progress) >= o.progress_interval_s && !active.empty()) progress();
     if (seconds_since(last_report) >= o.report_interval_s && !active.empty()) {
       last_report = clock::now();
-      std::vector<RunningJobState> states;
-      for (const auto& [id, a] : active)
-        states.push_back(
-            {a.first.label, seconds_since(a.second), cb.fraction_done ? cb.fraction_done(a.first) : std::nullopt});
+      const std::vector<RunningJobState> states = running_states();
       log::info("{}", progress_text(total, sum.succeeded, sum.failed, states, seconds_since(t0),
                                     timed_runs ? total_run_s / timed_runs : 0.0));
     }

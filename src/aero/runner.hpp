@@ -128,10 +128,30 @@ struct RunnerSummary {
   double wall_s = 0;
 };
 
+struct RunningJobState {
+  std::string label;
+  double elapsed_s = 0;
+  std::optional<double> fraction;
+};
+// The state of a set of jobs, for a caller that shows progress (fast gui).
+struct RunnerProgress {
+  int total = 0, succeeded = 0, failed = 0, interrupted = 0;
+  const std::vector<RunningJobState>* running = nullptr;  // the running jobs (label, elapsed, fraction if known)
+  double elapsed_s = 0;
+  // (succeeded + failed + Σ fraction of the running jobs whose fraction is known) / total
+  double fraction() const;
+};
+
 struct RunnerOptions {
   double report_interval_s = 5;  // progress line interval
   double poll_s = 0.2;           // wait granularity
   bool look_once = false;        // start or adopt the jobs, report those already ended, then detach
+  // Stop as on Ctrl-C (no new job starts, running ones are asked to stop and waited for) when this
+  // returns true: a caller's own cancel (fast gui) beside fast::stop_requested().
+  std::function<bool()> stop;
+  // Called when a job starts or ends and every progress_interval_s while jobs run.
+  std::function<void(const RunnerProgress&)> on_progress;
+  double progress_interval_s = 1;
 };
 
 // Run every job through `executor`. Stops early on fast::stop_requested().
@@ -143,11 +163,6 @@ RunnerSummary run_jobs(Executor& executor, const std::vector<Job>& jobs, const R
 
 // Text of the progress report for a set of jobs (exposed for tests): e.g.
 // "3/8 runs done, 1 failed; running a+090.0_b+000.0 45% ETA 1:02; test ETA 5:10".
-struct RunningJobState {
-  std::string label;
-  double elapsed_s = 0;
-  std::optional<double> fraction;
-};
 std::string progress_text(int total, int finished, int failed, const std::vector<RunningJobState>& running,
                           double elapsed_s, double mean_run_s);
 

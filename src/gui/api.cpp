@@ -558,18 +558,40 @@ json Api::db_delete(const std::string& name) {
   return db_list();
 }
 
+std::shared_ptr<const ManikinModel> Api::model(const std::string& id) {
+  return find(id).model;
+}
+
+std::string Api::label(const std::string& id) {
+  const Working& w = find(id);
+  return w.spec.name.empty() ? id + "-unsaved" : w.spec.name;
+}
+
+void Api::check_export(const std::string& format, const std::string& frame, const std::string& surface) {
+  parse_export_format(format);
+  parse_export_frame(frame);
+  if (surface != "union" && surface != "shells") bad(fmt::format("surface: {} is not union or shells", surface));
+}
+
 Api::Export Api::export_file(const std::string& id, const std::string& format, const std::string& frame,
                              const std::string& surface) {
   const Working& w = find(id);
+  return export_model(*w.model, w.spec.name, format, frame, surface);
+}
+
+Api::Export Api::export_model(const ManikinModel& model, const std::string& name, const std::string& format,
+                              const std::string& frame, const std::string& surface,
+                              const std::function<bool(std::size_t, std::size_t)>& on_step) {
+  check_export(format, frame, surface);
   const ExportFormat f = parse_export_format(format);
   const ExportFrame fr = parse_export_frame(frame);
-  if (surface != "union" && surface != "shells") bad(fmt::format("surface: {} is not union or shells", surface));
   const std::string ext = f == ExportFormat::obj ? "obj" : f == ExportFormat::glb ? "glb" : "stl";
   const std::filesystem::path tmp =
       std::filesystem::temp_directory_path() / fmt::format("fast-gui-{}.{}", random_hex(8), ext);
   Export out;
   try {
-    export_geometry(*w.model, f, fr, tmp, surface == "shells" ? ExportSurface::shells : ExportSurface::union_of_shells);
+    export_geometry(model, f, fr, tmp, surface == "shells" ? ExportSurface::shells : ExportSurface::union_of_shells,
+                    nullptr, on_step);
     std::ifstream in(tmp, std::ios::binary);
     out.bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   } catch (...) {
@@ -580,7 +602,7 @@ Api::Export Api::export_file(const std::string& id, const std::string& format, c
   std::error_code ec;
   std::filesystem::remove(tmp, ec);
   out.mime = ext == "glb" ? "model/gltf-binary" : ext == "obj" ? "model/obj" : "model/stl";
-  out.filename = (w.spec.name.empty() ? std::string("manikin") : w.spec.name) + "." + ext;  // name: [A-Za-z0-9._-]
+  out.filename = (name.empty() ? std::string("manikin") : name) + "." + ext;  // name: [A-Za-z0-9._-]
   return out;
 }
 

@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -119,6 +120,18 @@ class Api {
   // format stl | stl-ascii | obj | glb; frame manikin | body; surface union | shells.
   Export export_file(const std::string& id, const std::string& format, const std::string& frame,
                      const std::string& surface);
+  // The same of a model, outside the API's lock (an export job): `on_step` sees each union step and may
+  // stop it (UnionOptions::on_step). check_export() refuses bad parameters first (400).
+  static void check_export(const std::string& format, const std::string& frame, const std::string& surface);
+  static Export export_model(const manikin::ManikinModel& model, const std::string& name, const std::string& format,
+                             const std::string& frame, const std::string& surface,
+                             const std::function<bool(std::size_t, std::size_t)>& on_step = {});
+
+  // A working manikin's model (shared, immutable: a job may use it while the manikin is edited) and
+  // the label of an aero test made of it (its saved name, else "<id>-unsaved").
+  std::shared_ptr<const manikin::ManikinModel> model(const std::string& id);
+  std::string label(const std::string& id);
+  const std::filesystem::path& db_file() const { return db_file_; }
 
  private:
   struct Working {

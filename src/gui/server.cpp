@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <atomic>
 #include <chrono>
 #include <fstream>
 #include <iterator>
@@ -11,7 +12,9 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "gui/aero_api.hpp"
 #include "gui/api.hpp"
+#include "gui/jobs.hpp"
 
 // after Eigen (api.hpp): httplib pulls in <resolv.h>, whose _res macro breaks Eigen's headers
 #include <httplib.h>
@@ -79,11 +82,22 @@ json parse_body(const httplib::Request& req) {
 
 }  // namespace
 
+// The flow solver: the option, else fast-flow beside this program, else fast-flow from PATH.
+std::filesystem::path solver_path(const std::filesystem::path& given) {
+  if (!given.empty()) return given;
+  std::error_code ec;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec && std::filesystem::exists(self.parent_path() / "fast-flow")) return self.parent_path() / "fast-flow";
+  return "fast-flow";
+}
+
 struct Server::Impl {
   httplib::Server http;
   Api api;
   std::mutex mutex;  // one API call at a time (Api is not thread-safe)
-  explicit Impl(const std::filesystem::path& db) : api(db) {}
+  JobRegistry jobs;
+  std::atomic<std::size_t> streams{0};
+  Impl(const std::filesystem::path& db, std::size_t max_jobs) : api(db), jobs(max_jobs) {}
 
   // Run `work` under the lock and answer its JSON, or the error it throws.
   template <class Work>
@@ -106,7 +120,7 @@ struct Server::Impl {
 
 Server::Server(ServerOptions options) : options_(std::move(options)) {
   if (options_.token.empty()) options_.token = random_token();
-  impl_ = std::make_unique<Impl>(options_.db_file);
+  impl_ = std::make_unique<Impl>(options_.db_file, options_.max_jobs);
   auto& http = impl_->http;
   Impl* impl = impl_.get();
   const std::string token = options_.token;
@@ -205,6 +219,148 @@ Server::Server(ServerOptions options) : options_(std::move(options)) {
   http.Delete(R"(/api/db/([^/]+))",
               json_route([impl, id_of](const httplib::Request& req) { return impl->api.db_delete(id_of(req)); }));
 
+  // Long work: jobs with progress events and cancel (jobs.hpp).
+  const std::filesystem::path solver = solver_path(options_.solver);
+  const std::size_t max_streams = options_.max_streams;
+  http.Post("/api/jobs/export", json_route([impl](const httplib::Request& req) {
+              const json body = parse_body(req);
+              if (!body.is_object()) throw ApiError(400, "the request body: expected a JSON object");
+              auto text = [&](const char* key, const char* fallback) {
+                if (!body.contains(key)) return std::string(fallback);
+                if (!body.at(key).is_string()) throw ApiError(400, fmt::format("{}: expected a string", key));
+                return body.at(key).get<std::string>();
+              };
+              const std::string id = text("id", ""), format = text("format", "stl"), frame = text("frame", "manikin"),
+                                surface = text("surface", "union");
+              if (id.empty()) throw ApiError(400, "id: missing (the working manikin)");
+              Api::check_export(format, frame, surface);
+              auto model = impl->api.model(id);
+              const std::string name = impl->api.get(id).at("name").get<std::string>();
+              return impl->jobs.start(
+                  "export", "", fmt::format("{} export of {}", surface, id),
+                  [model, name, format, frame, surface](JobContext& job) {
+                    job.progress(0, surface == "union" ? "uniting the shells" : "writing the shells");
+                    const Api::Export e = Api::export_model(
+                        *model, name, format, frame, surface, [&job](std::size_t done, std::size_t total) {
+                          job.progress(
+                              0.95 * static_cast<double>(done) / static_cast<double>(std::max<std::size_t>(total, 1)),
+                              fmt::format("union step {} of {}", done, total));
+                          return !job.cancelled();
+                        });
+                    JobResult r;
+                    r.json = {{"filename", e.filename}, {"bytes", e.bytes.size()}, {"mime", e.mime}};
+                    r.bytes = e.bytes;
+                    r.mime = e.mime;
+                    r.filename = e.filename;
+                    return r;
+                  });
+            }));
+  http.Post("/api/jobs/aero-run", json_route([impl, solver](const httplib::Request& req) {
+              const json body = parse_body(req);
+              if (!body.is_object() || !body.contains("test") || !body.at("test").is_string())
+                throw ApiError(400, "test: missing (the name of an aero test)");
+              const std::string name = body.at("test").get<std::string>();
+              json rest = body;
+              rest.erase("test");
+              const aero_api::RunRequest r = aero_api::parse_run(impl->api.db_file(), name, rest, solver);
+              const std::filesystem::path db = impl->api.db_file();
+              return impl->jobs.start("aero-run", "test:" + name, "run of test " + name,
+                                      [db, r](JobContext& job) { return aero_api::run(db, r, job); });
+            }));
+  http.Get("/api/jobs", json_route([impl](const httplib::Request&) { return impl->jobs.list(); }));
+  http.Get(R"(/api/jobs/([^/]+))",
+           json_route([impl, id_of](const httplib::Request& req) { return impl->jobs.get(id_of(req)); }));
+  http.Post(R"(/api/jobs/([^/]+)/cancel)",
+            json_route([impl, id_of](const httplib::Request& req) { return impl->jobs.cancel(id_of(req)); }));
+  http.Get(R"(/api/jobs/([^/]+)/file)", [impl, id_of](const httplib::Request& req, httplib::Response& res) {
+    impl->answer(res, [&](httplib::Response& r) {
+      const JobResult f = impl->jobs.file(id_of(req));
+      r.set_header("Content-Disposition", fmt::format("attachment; filename=\"{}\"", f.filename));
+      r.set_content(f.bytes, f.mime);
+    });
+  });
+  // Server-sent events: "progress" on every change (data: the job's JSON), one "end" with the final state.
+  http.Get(R"(/api/jobs/([^/]+)/events)",
+           [impl, id_of, max_streams](const httplib::Request& req, httplib::Response& res) {
+             const std::string id = id_of(req);
+             try {
+               impl->jobs.get(id);
+             } catch (const ApiError& e) {
+               return send_error(res, e.status(), e.what());
+             }
+             if (impl->streams.fetch_add(1) >= max_streams) {
+               impl->streams.fetch_sub(1);
+               return send_error(res, 429, fmt::format("{} event streams are open (the limit)", max_streams));
+             }
+             res.set_header("Cache-Control", "no-store");
+             auto last = std::make_shared<std::uint64_t>(0);
+             res.set_chunked_content_provider(
+                 "text/event-stream",
+                 [impl, id, last](std::size_t, httplib::DataSink& sink) {
+                   json j;
+                   try {
+                     j = impl->jobs.wait(id, *last, 10);
+                   } catch (const std::exception&) {
+                     sink.done();  // forgotten meanwhile
+                     return true;
+                   }
+                   const auto version = j.at("version").get<std::uint64_t>();
+                   const bool end = j.at("state") != "running";
+                   if (version == *last && !end) {
+                     if (impl->jobs.stopping()) {
+                       sink.done();
+                       return true;
+                     }
+                     const std::string ping = ": waiting\n\n";
+                     return sink.write(ping.data(), ping.size());
+                   }
+                   *last = version;
+                   const std::string event =
+                       fmt::format("event: {}\nid: {}\ndata: {}\n\n", end ? "end" : "progress", version, j.dump());
+                   if (!sink.write(event.data(), event.size())) return false;
+                   if (end) sink.done();
+                   return true;
+                 },
+                 [impl](bool) { impl->streams.fetch_sub(1); });
+           });
+
+  // Aero tests (the Tests panel, aero_api.hpp).
+  http.Get("/api/backends",
+           json_route([impl](const httplib::Request&) { return aero_api::backends(impl->api.db_file()); }));
+  http.Get("/api/tests",
+           json_route([impl](const httplib::Request&) { return aero_api::list_tests(impl->api.db_file()); }));
+  http.Post("/api/tests", json_route([impl](const httplib::Request& req) {
+              const json body = parse_body(req);
+              if (!body.is_object() || !body.contains("id") || !body.at("id").is_string())
+                throw ApiError(400, "id: missing (the working manikin to test)");
+              const std::string id = body.at("id").get<std::string>();
+              json rest = body;
+              rest.erase("id");
+              return aero_api::create_test(impl->api.db_file(), rest, *impl->api.model(id), impl->api.label(id));
+            }));
+  http.Get(R"(/api/tests/([^/]+))", json_route([impl, id_of](const httplib::Request& req) {
+             return aero_api::test(impl->api.db_file(), id_of(req));
+           }));
+  http.Delete(R"(/api/tests/([^/]+))", json_route([impl, id_of](const httplib::Request& req) {
+                if (impl->jobs.busy("test:" + id_of(req)))
+                  throw ApiError(409, fmt::format("test {} is running; cancel its job first", id_of(req)));
+                return aero_api::delete_test(impl->api.db_file(), id_of(req));
+              }));
+  http.Post(R"(/api/tests/([^/]+)/analysis)", json_route([impl, id_of](const httplib::Request& req) {
+              return aero_api::analysis(impl->api.db_file(), id_of(req), parse_body(req));
+            }));
+  http.Get(R"(/api/tests/([^/]+)/runs/([^/]+)/slice)", json_route([impl, id_of](const httplib::Request& req) {
+             return aero_api::flow_slice(impl->api.db_file(), id_of(req), std::string(req.matches[2]));
+           }));
+  http.Get(R"(/api/tests/([^/]+)/report/([^/]+))", [impl, id_of](const httplib::Request& req, httplib::Response& res) {
+    impl->answer(res, [&](httplib::Response& r) {
+      const auto [bytes, mime] = aero_api::report_file(impl->api.db_file(), id_of(req), std::string(req.matches[2]));
+      // the report is the project's own HTML; no script may run from it on the API's origin
+      r.set_header("Content-Security-Policy", "default-src 'none'; style-src 'unsafe-inline'; img-src data:");
+      r.set_content(bytes, mime);
+    });
+  });
+
   // Static files: GET only, inside static_dir only.
   std::filesystem::path root;
   if (!options_.static_dir.empty()) root = std::filesystem::weakly_canonical(options_.static_dir);
@@ -246,7 +402,9 @@ void Server::run() {
 }
 
 void Server::stop() {
-  if (impl_) impl_->http.stop();
+  if (!impl_) return;
+  impl_->jobs.shutdown();  // running jobs are cancelled (aero runs stay resumable); event streams end
+  impl_->http.stop();
 }
 
 bool Server::wait_until_running(double timeout_s) const {

@@ -8,7 +8,13 @@
 // "..", a backslash or a NUL, or one that leaves the folder through a link, is 404), GET only.
 //
 // API errors: a JSON body {"error": "<one line>"} with the status (400 bad input, 401 no token,
-// 404 unknown manikin/name/route, 409 name exists, 413 too large, 500 failure).
+// 404 unknown manikin/name/route, 409 name exists or busy, 413 too large, 429 too many jobs or
+// streams, 500 failure).
+//
+// Long work (the union export, an aero test run) runs as a job (jobs.hpp): POST /api/jobs/export or
+// /api/jobs/aero-run starts it, GET /api/jobs/{id}/events streams its progress as server-sent events
+// (text/event-stream: "progress" events, then one "end" event with the final state), POST
+// /api/jobs/{id}/cancel stops it, GET /api/jobs/{id} is its state and /api/jobs/{id}/file an export's file.
 
 #include <cstddef>
 #include <filesystem>
@@ -24,6 +30,9 @@ struct ServerOptions {
   std::filesystem::path static_dir;           // the front end (index.html); empty: API only
   std::string token;                          // empty: a random one from /dev/urandom
   std::size_t max_body_bytes = 1u << 20;      // largest request body, bytes
+  std::filesystem::path solver;  // the flow solver of aero runs; empty: fast-flow beside this program, else PATH
+  std::size_t max_jobs = 2;      // long jobs (exports, aero runs) running at once
+  std::size_t max_streams = 4;   // event streams open at once (each holds a server thread)
 };
 
 // 32 hex digits from /dev/urandom (RuntimeError when it cannot be read).

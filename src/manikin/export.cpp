@@ -118,9 +118,11 @@ void write(const mesh::TriangleMesh<F>& mesh, ExportFormat format, const std::fi
 }  // namespace
 
 std::size_t export_geometry(const ManikinModel& m, ExportFormat format, ExportFrame frame,
-                            const std::filesystem::path& path, ExportSurface surface, mesh::UnionStats* stats) {
+                            const std::filesystem::path& path, ExportSurface surface, mesh::UnionStats* stats,
+                            const std::function<bool(std::size_t, std::size_t)>& on_step) {
   const bool shells = surface == ExportSurface::shells;
-  const mesh::UnionOptions options{.float32 = format == ExportFormat::stl || format == ExportFormat::glb};
+  const mesh::UnionOptions options{.float32 = format == ExportFormat::stl || format == ExportFormat::glb,
+                                   .on_step = on_step};
   if (frame == ExportFrame::manikin) {
     const auto s = shells ? m.mesh() : union_surface(m, options, stats);
     write(s, format, path, true);

@@ -49,9 +49,11 @@ mesh::TriangleMesh<frame::Body> union_surface_body(const ManikinModel& m, const 
 
 // Write the chosen surface to `path`, atomically; nothing is written when the union fails. For binary
 // STL and GLB (float32 coordinates) the union is rounded to float32 and checked so.
-// Returns the number of triangles written.
+// Returns the number of triangles written. `on_step` (UnionOptions::on_step) sees each union step and
+// may stop the union there.
 std::size_t export_geometry(const ManikinModel& m, ExportFormat format, ExportFrame frame,
                             const std::filesystem::path& path, ExportSurface surface = ExportSurface::union_of_shells,
-                            mesh::UnionStats* stats = nullptr);
+                            mesh::UnionStats* stats = nullptr,
+                            const std::function<bool(std::size_t, std::size_t)>& on_step = {});
 
 }  // namespace fast::manikin

@@ -195,6 +195,9 @@ TriangleMesh<Frame> mesh_union(const std::vector<TriangleMesh<Frame>>& shells, c
         }
       }
       ++st.union_steps;
+      if (options.on_step && !options.on_step(st.union_steps, shells.size() - 1))
+        throw RuntimeError(
+            fmt::format("mesh union: stopped on request after {} of {} steps", st.union_steps, shells.size() - 1));
       a.names.insert(a.names.end(), b.names.begin(), b.names.end());
       b.mesh.clear();
       next.push_back(std::move(a));

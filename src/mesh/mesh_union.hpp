@@ -40,6 +40,8 @@
 // (fast::RuntimeError); a rounded result that is not closed or self-intersects is a fast::RuntimeError naming the first
 // pair of triangles and their tags.
 
+#include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -50,6 +52,10 @@ namespace fast::mesh {
 struct UnionOptions {
   // Round the result to float32 (what binary STL and GLB store) instead of double, and check it so.
   bool float32 = false;
+  // Called after each union step with (steps done, steps in all: shells − 1); returning false stops
+  // the union there (a RuntimeError "mesh union: stopped on request after k of n steps"). For a
+  // caller that reports progress or lets the user cancel (fast gui); a step itself cannot be cut short.
+  std::function<bool(std::size_t, std::size_t)> on_step;
 };
 
 struct UnionStats {

@@ -1,12 +1,16 @@
 // `fast gui`: serve the graphical interface (src/gui/server.hpp) on a local port and print its URL.
 
+#include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <thread>
 
 #include "command.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "core/signals.hpp"
 #include "gui/server.hpp"
 
 namespace {
@@ -23,8 +27,9 @@ std::string default_static_dir() {
 
 void setup(CLI::App& root) {
   struct Opts {
-    std::string host = "127.0.0.1", static_dir;
+    std::string host = "127.0.0.1", static_dir, solver;
     int port = 8765;
+    std::size_t max_jobs = 2;
     bool open = false;
     std::size_t max_body = 1u << 20;
   };
@@ -42,6 +47,11 @@ void setup(CLI::App& root) {
   c->add_option("--max-request", o->max_body, "Largest request body, bytes")
       ->check(CLI::Range(std::size_t{1024}, std::size_t{1} << 30))
       ->capture_default_str();
+  c->add_option("--solver", o->solver,
+                "Flow solver of the Tests panel's runs (default: fast-flow beside fast, else from PATH)");
+  c->add_option("--max-jobs", o->max_jobs, "Long jobs (union exports, aero runs) running at once")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{16}))
+      ->capture_default_str();
   c->callback([o] {
     fast::gui::ServerOptions opt;
     opt.host = o->host;
@@ -49,6 +59,8 @@ void setup(CLI::App& root) {
     opt.db_file = fast::cli::global_options().db;
     opt.static_dir = o->static_dir.empty() ? default_static_dir() : o->static_dir;
     opt.max_body_bytes = o->max_body;
+    opt.solver = o->solver;
+    opt.max_jobs = o->max_jobs;
     if (!std::filesystem::is_regular_file(opt.static_dir / "index.html"))
       throw fast::InputError(fast::ErrorContext{.key = "--static-dir",
                                                 .value = opt.static_dir.string(),
@@ -68,7 +80,17 @@ void setup(CLI::App& root) {
       const std::string cmd = "xdg-open '" + server.url() + "' >/dev/null 2>&1 &";
       if (std::system(cmd.c_str()) != 0) fast::log::warn("--open: could not start xdg-open; open the URL by hand");
     }
+    // Ctrl-C (or SIGTERM): running aero runs are asked to stop (they stay resumable), then the
+    // server stops; a second Ctrl-C ends the program at once.
+    fast::install_stop_handlers();
+    std::atomic<bool> served{false};
+    std::thread watcher([&] {
+      while (!served && !fast::stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      server.stop();
+    });
     server.run();
+    served = true;
+    watcher.join();
   });
 }
 
