@@ -1,5 +1,5 @@
 # test_*.cpp: the API of `fast gui` in-process over HTTP (httplib::Client against a loopback port).
-fast_test_folder(DEPENDS fast::gui fast::manikin)
+fast_test_folder(DEPENDS fast::gui fast::manikin fast::aero fast::mesh)
 # The browser test: `fast gui` driven in Debian's chromium by playwright-core (gui/tests/browser.test.mjs;
 # skips, exit 77, without chromium or gui/node_modules). Screenshots stay in the build folder.
 find_program(FAST_NODE node)
