@@ -472,6 +472,257 @@ async function refreshList() {
   }
 }
 
+// ---- jobs: long work on the server, progress by server-sent events, cancel -----------------------
+
+const jobLog = {};  // id → [{state, fraction, message}] as received (the browser test reads it)
+// Show a job (POST /api/jobs/... answer) with its progress bar and cancel button; `onEnd(job)` when it ends.
+function watchJob(job, onEnd) {
+  const li = document.createElement("li");
+  li.dataset.job = job.id;
+  const bar = Object.assign(document.createElement("progress"), { max: 1, value: job.fraction });
+  const msg = Object.assign(document.createElement("span"), { className: "msg", textContent: job.message });
+  const cancel = Object.assign(document.createElement("button"), { textContent: "cancel" });
+  cancel.dataset.action = "cancel";
+  cancel.addEventListener("click", () => api("POST", `/api/jobs/${job.id}/cancel`, {}).catch((e) => fieldError("jobs", e)));
+  li.append(`${job.title} `, bar, " ", msg, " ", cancel);
+  $("jobs").prepend(li);
+  jobLog[job.id] = [];
+  let ended = false;
+  const show = (j) => {
+    jobLog[job.id].push({ state: j.state, fraction: j.fraction, message: j.message });
+    bar.value = j.fraction;
+    msg.textContent = j.state === "failed" ? `failed: ${j.error}` : j.message;
+    li.dataset.state = j.state;
+  };
+  // EventSource sends no headers: the token goes in the query, as for downloads
+  const es = new EventSource(`/api/jobs/${job.id}/events?token=${token}`);
+  es.addEventListener("progress", (ev) => show(JSON.parse(ev.data)));
+  es.addEventListener("end", (ev) => {
+    if (ended) return;
+    ended = true;
+    es.close();
+    const j = JSON.parse(ev.data);
+    show(j);
+    cancel.remove();
+    if (onEnd) onEnd(j);
+  });
+}
+
+// The union export as a job (seconds to a minute): the file is fetched when it is done.
+$("export").addEventListener("click", (ev) => {
+  if ($("export-surface").value !== "union" || !current) return;  // shells: the plain link
+  ev.preventDefault();
+  fieldError("export", null);
+  api("POST", "/api/jobs/export", { id: current.id, format: $("export-format").value, frame: $("export-frame").value, surface: "union" })
+    .then((job) => watchJob(job, (j) => {
+      if (j.state !== "done") return;
+      const a = Object.assign(document.createElement("a"), { href: `/api/jobs/${j.id}/file?token=${token}`, download: j.result.filename });
+      document.body.appendChild(a);
+      a.click();
+      a.remove();
+    }))
+    .catch((e) => fieldError("export", e));
+});
+
+// ---- the Tests panel: aero tests of the working manikin ------------------------------------------
+
+let shownTest = null;
+async function refreshTests() {
+  const rows = await api("GET", "/api/tests");
+  const ul = $("tests");
+  ul.innerHTML = "";
+  for (const t of rows) {
+    const li = document.createElement("li");
+    li.dataset.test = t.name;
+    li.append(`${t.name}: ${t.manikin}, ${t.done}/${t.runs} runs done${t.failed ? `, ${t.failed} failed` : ""}, ` +
+      `α ${Math.min(...t.alpha_deg)}–${Math.max(...t.alpha_deg)}°, ${t.airspeed_m_s} m/s `);
+    const button = (label, fn) => {
+      const b = Object.assign(document.createElement("button"), { textContent: label });
+      b.dataset.action = label;
+      b.addEventListener("click", fn);
+      li.appendChild(b);
+    };
+    button("run", () => runTest(t.name));
+    button("show", () => showTest(t.name).catch((e) => fieldError("tests", e)));
+    button("delete", async () => {
+      fieldError("tests", null);
+      try {
+        await api("DELETE", `/api/tests/${encodeURIComponent(t.name)}`);
+        if (shownTest === t.name) { $("test-view").innerHTML = ""; shownTest = null; }
+      } catch (e) { fieldError("tests", e); }
+      await refreshTests();
+    });
+    ul.appendChild(li);
+  }
+}
+
+async function runTest(name) {
+  fieldError("tests", null);
+  try {
+    const job = await api("POST", "/api/jobs/aero-run", { test: name, backend: $("test-backend").value, jobs: Number($("test-jobs").value) });
+    watchJob(job, async (j) => {
+      await refreshTests().catch(() => {});
+      if (j.state === "failed") fieldError("tests", new Error(j.error));
+      else if (j.result && j.result.succeeded + j.result.skipped_done > 0) await showTest(name).catch((e) => fieldError("tests", e));
+    });
+  } catch (e) { fieldError("tests", e); }
+}
+
+const betaColours = ["#1f5fbf", "#d0602a", "#2a9d4a", "#8a3ab9", "#b8a000"];
+// One coefficient against α (canvas): the runs' means with ±2 standard-error bars (circles, per β)
+// and the fitted polynomial at each β (lines). The numbers are the server's (the library's fit).
+function plotCoefficient(c) {
+  const W = 384, H = 190, L = 52, R = 16, T = 16, B = 30;
+  const cv = Object.assign(document.createElement("canvas"), { width: W, height: H });
+  cv.dataset.coefficient = c.name;
+  const xs = [], ys = [];
+  for (const p of c.points) {
+    const e = 2 * (p.standard_error || 0);
+    xs.push(p.alpha_deg); ys.push(p.mean - e, p.mean + e);
+  }
+  for (const k of c.curves) { xs.push(...k.alpha_deg); ys.push(...k.value); }
+  let [x0, x1] = [Math.min(...xs), Math.max(...xs)], [y0, y1] = [Math.min(...ys), Math.max(...ys)];
+  if (x1 - x0 < 1e-9) { x0 -= 1; x1 += 1; }
+  const pad = Math.max(0.08 * (y1 - y0), 1e-3);
+  y0 -= pad; y1 += pad;
+  const px = (a) => L + ((a - x0) / (x1 - x0)) * (W - L - R), py = (v) => T + ((y1 - v) / (y1 - y0)) * (H - T - B);
+  const g = cv.getContext("2d");
+  g.fillStyle = "#fff"; g.fillRect(0, 0, W, H);
+  g.strokeStyle = "#999"; g.lineWidth = 1;
+  g.strokeRect(L, T, W - L - R, H - T - B);
+  g.fillStyle = "#333"; g.font = "11px sans-serif";
+  g.fillText(`${c.name}${c.fit ? `  (fit order ${c.fit.order}, R² ${c.fit.r_squared == null ? "–" : c.fit.r_squared.toFixed(4)})` : ""}`, L, 11);
+  for (let k = 0; k <= 4; k++) {
+    const a = x0 + ((x1 - x0) * k) / 4, v = y0 + ((y1 - y0) * k) / 4;
+    g.fillText(a.toFixed(0), px(a) - 8, H - B + 13);
+    g.fillText(v.toPrecision(3), 2, py(v) + 4);
+  }
+  g.fillText("α, deg", W / 2, H - 3);
+  if (y0 < 0 && y1 > 0) { g.strokeStyle = "#ccc"; g.beginPath(); g.moveTo(L, py(0)); g.lineTo(W - R, py(0)); g.stroke(); }
+  const betas = [...new Set([...c.points.map((p) => p.beta_deg), ...c.curves.map((k) => k.beta_deg)])].sort((a, b) => a - b);
+  const colour = (b) => betaColours[betas.indexOf(b) % betaColours.length];
+  g.lineWidth = 2;
+  for (const k of c.curves) {
+    g.strokeStyle = colour(k.beta_deg);
+    g.beginPath();
+    k.alpha_deg.forEach((a, i) => (i ? g.lineTo : g.moveTo).call(g, px(a), py(k.value[i])));
+    g.stroke();
+  }
+  g.lineWidth = 1.5;
+  for (const p of c.points) {
+    const e = 2 * (p.standard_error || 0);
+    g.strokeStyle = "#c01818"; g.fillStyle = "#c01818";
+    g.beginPath(); g.moveTo(px(p.alpha_deg), py(p.mean - e)); g.lineTo(px(p.alpha_deg), py(p.mean + e)); g.stroke();
+    g.beginPath(); g.arc(px(p.alpha_deg), py(p.mean), 4, 0, 2 * Math.PI); g.fill();
+  }
+  // where each run's mean is drawn, for the browser test's pixel check
+  cv.dataset.points = JSON.stringify(c.points.map((p) => [Math.round(px(p.alpha_deg)), Math.round(py(p.mean))]));
+  return cv;
+}
+
+function table(headers, rows) {
+  const t = Object.assign(document.createElement("table"), { className: "numbers" });
+  t.innerHTML = `<tr>${headers.map((h) => `<th>${h}</th>`).join("")}</tr>` +
+    rows.map((r) => `<tr>${r.map((x) => `<td>${x}</td>`).join("")}</tr>`).join("");
+  return t;
+}
+const num = (x, n = 3) => (x == null || !Number.isFinite(x) ? "–" : Number(x).toPrecision(n));
+
+async function showTest(name) {
+  fieldError("tests", null);
+  const a = await api("POST", `/api/tests/${encodeURIComponent(name)}/analysis`, { order: Number($("test-order").value) });
+  const t = await api("GET", `/api/tests/${encodeURIComponent(name)}`);
+  shownTest = name;
+  const v = $("test-view");
+  v.innerHTML = "";
+  v.dataset.test = name;
+  const h = (text) => v.appendChild(Object.assign(document.createElement("h3"), { textContent: text }));
+  h(`${name}: coefficients (runs ±2 SE, fits)`);
+  for (const c of a.coefficients.filter((c) => ["CX", "CZ", "Cm"].includes(c.name))) v.appendChild(plotCoefficient(c));
+  h("trim and terminal velocity");
+  if (a.trim) {
+    v.appendChild(table(["α", "θ", "γ", "V", "dCm/dα"], [[`${num(a.trim.alpha_deg, 4)}°`, `${num(a.trim.theta_deg, 3)}°`,
+      `${num(a.trim.gamma_deg, 3)}°`, `${num(a.trim.airspeed_m_s, 4)} m/s`, `${num(a.trim.dCm_dalpha_per_rad)} /rad${a.trim.statically_stable ? " (stable)" : " (unstable)"}`]]));
+  }
+  if (a.terminal.length) {
+    const tv = v.appendChild(table(["altitude", "density", "terminal velocity"], a.terminal.map((x) => [`${x.altitude_m} m`,
+      `${num(x.density_kg_m3, 4)} kg/m³`, `${num(x.airspeed_m_s, 4)} m/s${x.trimmed ? "" : " (no trim: smallest |Cm|)"}`])));
+    tv.dataset.testid = "terminal";
+  }
+  if (a.modes.length) {
+    h("modes");
+    v.appendChild(table(["mode", "λ, 1/s", "ζ", "period", "t½ / t×2"], a.modes.map((m) => [`${m.family} ${m.name}`,
+      `${num(m.re_per_s)}${m.im_rad_s ? ` ± ${num(Math.abs(m.im_rad_s))}i` : ""}`, num(m.zeta),
+      m.period_s == null ? "–" : `${num(m.period_s)} s`, m.t_half_s != null ? `${num(m.t_half_s)} s` : m.t_double_s != null ? `×2 ${num(m.t_double_s)} s` : "–"])));
+  }
+  for (const n of a.notes) v.appendChild(Object.assign(document.createElement("div"), { className: "hint", textContent: n }));
+  const q = `?token=${token}`;
+  if (a.report_files.includes("root_locus.svg")) {
+    h("root locus");
+    v.appendChild(Object.assign(document.createElement("img"), { src: `/api/tests/${encodeURIComponent(name)}/report/root_locus.svg${q}`, width: 400 }));
+  }
+  const link = Object.assign(document.createElement("a"), { href: `/api/tests/${encodeURIComponent(name)}/report/report.html${q}`, target: "_blank", textContent: "HTML report" });
+  link.dataset.testid = "report-link";
+  v.appendChild(Object.assign(document.createElement("div"), { className: "row" })).appendChild(link);
+  // one run's flow: pressure in the plane of the inflow through the cg
+  const done = t.runs.filter((r) => r.status === "done");
+  if (done.length) {
+    h("flow of one run: pressure through the cg (x, z)");
+    const row = v.appendChild(Object.assign(document.createElement("div"), { className: "row" }));
+    const sel = document.createElement("select");
+    sel.id = "slice-run";
+    for (const r of done) sel.appendChild(new Option(r.label, r.label));
+    row.appendChild(sel);
+    const err = Object.assign(document.createElement("span"), { className: "err" });
+    err.dataset.for = "slice";
+    row.appendChild(err);
+    const holder = v.appendChild(document.createElement("div"));
+    const load = () => api("GET", `/api/tests/${encodeURIComponent(name)}/runs/${encodeURIComponent(sel.value)}/slice`)
+      .then((s) => { holder.innerHTML = ""; holder.appendChild(drawSlice(s)); fieldError("slice", null); })
+      .catch((e) => fieldError("slice", e));
+    sel.addEventListener("change", load);
+    await load();
+  }
+}
+
+// A blue–white–red map of the slice's pressure (the server's numbers; min and max of the fluid
+// cells), the body's cells in dark grey.
+function drawSlice(s) {
+  const scale = Math.max(1, Math.floor(400 / s.nx));
+  const cv = Object.assign(document.createElement("canvas"), { width: s.nx * scale, height: s.nz * scale });
+  cv.dataset.slice = s.label;
+  const g = cv.getContext("2d");
+  const lo = s.min ?? 0, hi = s.max ?? 1, mid = 0.5 * (lo + hi), half = Math.max(0.5 * (hi - lo), 1e-12);
+  for (let k = 0; k < s.nz; k++)
+    for (let i = 0; i < s.nx; i++) {
+      let rgb;
+      if (s.solid[k][i]) rgb = [60, 60, 60];
+      else {
+        const u = Math.max(-1, Math.min(1, (s.pressure_pa[k][i] - mid) / half));
+        rgb = u < 0 ? [255 * (1 + u), 255 * (1 + u), 255] : [255, 255 * (1 - u), 255 * (1 - u)];
+      }
+      g.fillStyle = `rgb(${rgb.map(Math.round).join(",")})`;
+      g.fillRect(i * scale, (s.nz - 1 - k) * scale, scale, scale);  // z up
+    }
+  const wrap = document.createElement("div");
+  wrap.append(cv, Object.assign(document.createElement("div"), { className: "caption",
+    textContent: `${s.label}, t = ${num(s.time_s)} s, y = ${num(s.y_m)} m: p from ${num(lo)} (blue) to ${num(hi)} Pa (red); body dark` }));
+  return wrap;
+}
+
+function buildTestsPanel(backends) {
+  for (const b of backends.backends) $("test-backend").appendChild(new Option(b, b));
+  $("test-backend").value = backends.default;
+  $("test-jobs").value = backends.jobs;
+  $("test-create").addEventListener("click", () => edit("test-create", async () => {
+    const grid = $("test-grid").value.trim();
+    await api("POST", "/api/tests", { id: current.id, name: $("test-name").value, alpha: $("test-alpha").value,
+      beta: $("test-beta").value, speed_m_s: Number($("test-speed").value), grid: /^\d+$/.test(grid) ? Number(grid) : grid,
+      flow_lengths: Number($("test-lengths").value) });
+    await refreshTests();
+  }));
+}
+
 // ---- undo, redo, keyboard ----------------------------------------------------------------------
 
 const undo = () => current && edit("db", () => api("POST", `/api/manikins/${current.id}/undo`));
@@ -507,6 +758,10 @@ async function start() {
   }
   buildPanels();
   await refreshList().catch((e) => fieldError("db", e));
+  try {
+    buildTestsPanel(await api("GET", "/api/backends"));
+    await refreshTests();
+  } catch (e) { fieldError("tests", e); }
   // the manikin of this tab before a reload, else the survey's median man
   const id = sessionStorage.getItem("fast-gui-id");
   let s = null;
@@ -522,6 +777,7 @@ window.fastGui = {
   state: () => current,
   meshHeight: () => (body ? body.geometry.boundingBox.max.z - body.geometry.boundingBox.min.z : 0),
   triangles: () => (meshTags ? meshTags.length : 0),
+  jobs: () => jobLog,
   cgMarker: () => cgMarker.position.toArray(),
   // a handle's position on the screen, pixels in the page (for dragging it)
   handleOnScreen: (name) => {

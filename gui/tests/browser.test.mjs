@@ -301,6 +301,98 @@ try {
   check(dragged.ik && dragged.ik.effector === "hand_l" && Math.hypot(...hand1.map((x, i) => x - hand0[i])) > 0.02,
     `dragging the hand handle moved the hand by ${Math.hypot(...hand1.map((x, i) => x - hand0[i])).toFixed(3)} m`);
   check(near(shownResidual, dragged.ik.residual_m, 1e-6 + 0.01 * dragged.ik.residual_m), `residual shown ${shownResidual} m`);
+
+  // the Tests panel: a tiny aero test of the loaded manikin (6 cells per body length, two runs of
+  // 2 body lengths of flow), run by the real fast-flow with the local back end, its progress watched
+  // (server-sent events), then its plots drawn
+  check(existsSync(join(dirname(fast), "fast-flow")), "fast-flow built beside fast");
+  const backends = await page.$$eval("#test-backend option", (o) => o.map((x) => x.value));
+  check(backends.join() === "local", `run on: ${backends.join()} (no cluster back end without fast.toml [run])`);
+  const fillTest = async (name, alpha) => {
+    await page.fill("#test-name", name);
+    await page.fill("#test-alpha", alpha);
+    await page.fill("#test-beta", "0");
+    await page.fill("#test-speed", "50");
+    await page.fill("#test-grid", "6");
+    await page.fill("#test-lengths", "2");
+    await page.click("#test-create");
+    await idle(page);
+  };
+  await fillTest("bad", "80:100:0");
+  const badMsg = await page.textContent('.err[data-for="test-create"]');
+  check(/alpha/i.test(badMsg) && !(await page.$('#tests li[data-test="bad"]')), `a zero-step α range refused: "${badMsg}"`);
+  await fillTest("tiny", "80,100");
+  check(await page.isVisible('#tests li[data-test="tiny"]'), "test tiny created and listed");
+  check((await page.textContent('.err[data-for="test-create"]')) === "", "the error is cleared");
+  const tRun = Date.now();
+  await page.click('#tests li[data-test="tiny"] button[data-action="run"]');
+  await page.waitForSelector('#jobs li[data-state="done"]', { timeout: 60000 });
+  const runS = (Date.now() - tRun) / 1000;
+  const jobLog = await page.evaluate(() => {
+    const j = window.fastGui.jobs();
+    return Object.values(j)[Object.keys(j).length - 1];
+  });
+  const fr = jobLog.map((e) => e.fraction);
+  check(jobLog.length >= 2 && jobLog.at(-1).state === "done" && fr.at(-1) === 1, `run job: ${jobLog.length} events, ended done in ${runS.toFixed(1)} s`);
+  check(fr.every((f, i) => i === 0 || f >= fr[i - 1]) && fr.some((f) => f < 1), `progress monotone: ${fr.map((f) => f.toFixed(2)).join(" ")}`);
+  // the runs as `fast aero test show --json` reads them from the database (the library by another path)
+  const shown = JSON.parse(execFileSync(fast, ["--db", join(work, "gui.db"), "aero", "test", "show", "tiny", "--json"], { timeout: 30000 }));
+  check(shown.runs.length === 2 && shown.runs.every((r) => r.status === "done"), "fast aero test show: both runs done");
+  await page.waitForSelector('#test-view canvas[data-coefficient="Cm"]', { timeout: 30000 });
+  await page.waitForSelector("#test-view canvas[data-slice]", { timeout: 30000 });
+  await idle(page);
+  // pixels: each run's mean is drawn (red) where the plot puts it, the fitted line (blue) is drawn,
+  // the corners are background
+  for (const c of ["CX", "CZ", "Cm"]) {
+    const px = await page.evaluate((c) => {
+      const cv = document.querySelector(`#test-view canvas[data-coefficient="${c}"]`);
+      const d = cv.getContext("2d").getImageData(0, 0, cv.width, cv.height).data;
+      const at = (x, y) => Array.from(d.slice(4 * (y * cv.width + x), 4 * (y * cv.width + x) + 3));
+      let blue = 0;
+      for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i] - 0x1f) < 40 && Math.abs(d[i + 1] - 0x5f) < 40 && d[i + 2] > 150) blue++;
+      return { points: JSON.parse(cv.dataset.points).map(([x, y]) => at(x, y)), blue, corner: at(cv.width - 2, cv.height - 2) };
+    }, c);
+    const red = (p) => p[0] > 150 && p[1] < 80 && p[2] < 80;
+    check(px.points.length === 2 && px.points.every(red), `${c}: both runs drawn at their means (${JSON.stringify(px.points)})`);
+    check(px.blue > 100, `${c}: the fit drawn (${px.blue} px)`);
+    check(px.corner.every((x) => x === 255), `${c}: background in the corner`);
+  }
+  // the CX plot's points are the runs of `fast aero test show` (same α)
+  const plotted = shown.runs.map((r) => r.alpha_deg).sort((a, b) => a - b).join();
+  check(plotted === "80,100", `the runs at α ${plotted}`);
+  const terminalText = await page.textContent('[data-testid="terminal"]').catch(() => "");
+  log("terminal velocity:", terminalText.replace(/\s+/g, " "));
+  // the report through its token-protected link
+  const href = await page.getAttribute('[data-testid="report-link"]', "href");
+  const report = await page.evaluate(async (h) => { const r = await fetch(h); return [r.status, r.headers.get("content-type"), (await r.text()).length]; }, href);
+  check(report[0] === 200 && report[1].startsWith("text/html") && report[2] > 1000, `HTML report served (${report[2]} bytes)`);
+  const noToken = await page.evaluate(async (h) => (await fetch(h.replace(/\?token=.*/, ""))).status, href);
+  check(noToken === 401, "the report without the token: 401");
+  // the flow slice: the pressure field drawn in several colours, the body dark
+  const slice = await page.evaluate(() => {
+    const cv = document.querySelector("#test-view canvas[data-slice]");
+    const d = cv.getContext("2d").getImageData(0, 0, cv.width, cv.height).data;
+    const colours = new Set();
+    let dark = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      colours.add(`${d[i]},${d[i + 1]},${d[i + 2]}`);
+      if (d[i] === 60 && d[i + 1] === 60 && d[i + 2] === 60) dark++;
+    }
+    return { colours: colours.size, dark };
+  });
+  check(slice.colours > 10 && slice.dark > 0, `flow slice drawn: ${slice.colours} colours, ${slice.dark} body pixels`);
+  // the union export runs as a job: its steps are shown, cancel stops it
+  await page.selectOption("#export-surface", "union");
+  await page.click("#export");
+  await page.waitForFunction(() => [...document.querySelectorAll("#jobs li .msg")].some((m) => /union step/.test(m.textContent)), null, { timeout: 30000 });
+  await page.click('#jobs li:first-child button[data-action="cancel"]');
+  const tCancel = Date.now();
+  await page.waitForSelector('#jobs li:first-child[data-state="cancelled"]', { timeout: 30000 });
+  check(true, `union export: steps shown, cancelled ${((Date.now() - tCancel) / 1000).toFixed(1)} s after the click`);
+  await page.selectOption("#export-surface", "shells");
+  await page.evaluate(() => document.getElementById("panel-tests").scrollIntoView());
+  await page.screenshot({ path: join(outDir, "gui_tests.png") });
+
   check(pageErrors.length === 0, `no page errors ${pageErrors.join("; ")}`);
   log("screenshots in", outDir);
 } catch (e) {
