@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <fstream>
 #include <thread>
 
@@ -87,6 +88,57 @@ TEST(Runner, StopRequestInterruptsRunningJobsAndStartsNoMore) {
   EXPECT_EQ(sum.succeeded, 0);
   EXPECT_LT(sum.wall_s, 3.0);  // the 5 s runs were stopped
   for (const auto& r : finished) EXPECT_TRUE(r.interrupted);
+}
+
+// The caller's stop hook (fast gui's cancel) stops like Ctrl-C, without the global stop flag.
+TEST(Runner, StopHookInterruptsRunningJobsAndStartsNoMore) {
+  auto dir = aero_test::scratch("runner-hook");
+  auto solver = aero_test::write_fake_solver(dir / "bin", 1.0);
+  ::setenv("FAKE_SLEEP", "5", 1);
+  LocalExecutor ex({solver, {}}, 1);
+  auto jobs = make_jobs(dir, 3);
+  std::atomic<bool> cancel{false};
+  std::thread canceller([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    cancel = true;
+  });
+  RunnerOptions o{.report_interval_s = 10, .poll_s = 0.05};
+  o.stop = [&] { return cancel.load(); };
+  auto sum = run_jobs(ex, jobs, {}, o);
+  canceller.join();
+  ::unsetenv("FAKE_SLEEP");
+  EXPECT_FALSE(fast::stop_requested());
+  EXPECT_EQ(sum.interrupted, 1);
+  EXPECT_EQ(sum.not_started, 2);
+  EXPECT_EQ(sum.succeeded, 0);
+  EXPECT_LT(sum.wall_s, 3.0);  // the 5 s run was stopped
+}
+
+// The progress callback sees the start and the end of every job; the fraction done never decreases
+// and ends at 1.
+TEST(Runner, ProgressIsReportedAtEveryStartAndEnd) {
+  auto dir = aero_test::scratch("runner-progress");
+  auto solver = aero_test::write_fake_solver(dir / "bin", 1.0);
+  LocalExecutor ex({solver, {}}, 1);
+  auto jobs = make_jobs(dir, 3);
+  std::vector<double> fractions;
+  std::vector<int> done;
+  std::size_t most_running = 0;
+  RunnerOptions o{.report_interval_s = 10, .poll_s = 0.05};
+  o.on_progress = [&](const RunnerProgress& p) {
+    EXPECT_EQ(p.total, 3);
+    fractions.push_back(p.fraction());
+    done.push_back(p.succeeded);
+    most_running = std::max(most_running, p.running ? p.running->size() : 0);
+  };
+  auto sum = run_jobs(ex, jobs, {}, o);
+  EXPECT_EQ(sum.succeeded, 3);
+  ASSERT_GE(fractions.size(), 7u);  // before anything, 3 starts, 3 ends
+  EXPECT_DOUBLE_EQ(fractions.front(), 0.0);
+  EXPECT_DOUBLE_EQ(fractions.back(), 1.0);
+  for (std::size_t k = 1; k < fractions.size(); ++k) EXPECT_GE(fractions[k], fractions[k - 1]);
+  EXPECT_EQ(done.back(), 3);
+  EXPECT_EQ(most_running, 1u);  // one slot
 }
 
 TEST(Runner, MissingSolverAndProgressText) {
