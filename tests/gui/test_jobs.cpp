@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -16,6 +17,8 @@
 #include "../aero/shapes.hpp"
 #include "aero/aero_test.hpp"
 #include "core/units.hpp"
+#include "gui/api.hpp"
+#include "gui/jobs.hpp"
 #include "gui/server.hpp"
 #include "manikin/export.hpp"
 #include "manikin/manikin.hpp"
@@ -408,6 +411,69 @@ TEST_F(GuiJobs, UnionExportJobReportsItsStepsAndCanBeCancelled) {
   const double shells_m3 = fast::manikin::report_json(model).at("mesh").at("volume_m3").get<double>();
   EXPECT_GT(report.signed_volume, 0.75 * shells_m3);
   EXPECT_LT(report.signed_volume, 1.25 * shells_m3);
+}
+
+}  // namespace
+
+namespace {
+
+// The registry alone: limits, keys, errors and forgetting, with works that wait for a flag.
+TEST(GuiJobRegistry, LimitsKeysFailuresAndForgetting) {
+  using fast::gui::JobContext;
+  using fast::gui::JobRegistry;
+  using fast::gui::JobResult;
+  std::atomic<bool> release{false};
+  auto waiting = [&](JobContext& job) {
+    while (!release && !job.cancelled()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    job.progress(0.5, "line one\nline two");
+    return JobResult{.json = {{"ok", true}}};
+  };
+  JobRegistry reg(2, 3);
+  const json a = reg.start("test", "k", "first", waiting);
+  auto status_of = [](const auto& fn) {
+    try {
+      fn();
+    } catch (const fast::gui::ApiError& e) {
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
+      return e.status();
+    }
+    return 200;
+  };
+  EXPECT_EQ(status_of([&] { reg.start("test", "k", "same key", waiting); }), 409);
+  const json b = reg.start("test", "", "second", waiting);
+  EXPECT_EQ(status_of([&] { reg.start("test", "", "third", waiting); }), 429);
+  EXPECT_TRUE(reg.busy("k"));
+  EXPECT_EQ(status_of([&] { reg.get("j99"); }), 404);
+  EXPECT_EQ(status_of([&] { reg.cancel("j99"); }), 404);
+  EXPECT_EQ(status_of([&] { reg.file(a.at("id")); }), 409);
+  release = true;
+  for (const json& j : {a, b}) {
+    json now = reg.get(j.at("id"));
+    for (int k = 0; k < 400 && now.at("state") == "running"; ++k) now = reg.wait(j.at("id"), now.at("version"), 1);
+    EXPECT_EQ(now.at("state"), "done");
+    EXPECT_EQ(now.at("result").at("ok"), true);
+    EXPECT_DOUBLE_EQ(now.at("fraction").get<double>(), 1.0);
+  }
+  EXPECT_FALSE(reg.busy("k"));
+  EXPECT_EQ(status_of([&] { reg.file(a.at("id")); }), 404);  // done, but no file
+  // a work that throws ends failed with its message on one line
+  const json f =
+      reg.start("test", "", "failing", [](JobContext&) -> JobResult { throw std::runtime_error("broken\nbadly"); });
+  json ff = reg.get(f.at("id"));
+  for (int k = 0; k < 400 && ff.at("state") == "running"; ++k) ff = reg.wait(f.at("id"), ff.at("version"), 1);
+  EXPECT_EQ(ff.at("state"), "failed");
+  EXPECT_EQ(ff.at("error"), "broken badly");
+  // at most 3 finished jobs are kept: the oldest are forgotten when a new one starts
+  const json g = reg.start("test", "", "fourth", waiting);  // a, b, f finished: none forgotten yet
+  json gg = reg.get(g.at("id"));
+  for (int k = 0; k < 400 && gg.at("state") == "running"; ++k) gg = reg.wait(g.at("id"), gg.at("version"), 1);
+  EXPECT_EQ(status_of([&] { reg.get(a.at("id")); }), 200);
+  reg.start("test", "", "fifth", waiting);  // four finished: the oldest, a, goes
+  EXPECT_EQ(status_of([&] { reg.get(a.at("id")); }), 404);
+  EXPECT_EQ(status_of([&] { reg.get(b.at("id")); }), 200);
+  EXPECT_EQ(reg.list().size(), 4u);
+  reg.shutdown();
+  EXPECT_EQ(status_of([&] { reg.start("test", "", "after", waiting); }), 503);
 }
 
 }  // namespace
