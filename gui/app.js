@@ -680,9 +680,53 @@ async function showTest(name) {
     const load = () => api("GET", `/api/tests/${encodeURIComponent(name)}/runs/${encodeURIComponent(sel.value)}/slice`)
       .then((s) => { holder.innerHTML = ""; holder.appendChild(drawSlice(s)); fieldError("slice", null); })
       .catch((e) => fieldError("slice", e));
-    sel.addEventListener("change", load);
+    const surfHolder = v.appendChild(document.createElement("div"));
+    const loadSurface = () => api("GET", `/api/tests/${encodeURIComponent(name)}/runs/${encodeURIComponent(sel.value)}/surface`)
+      .then((s) => { surfHolder.innerHTML = ""; surfHolder.appendChild(drawSurface(s)); })
+      .catch((e) => fieldError("slice", e));
+    sel.addEventListener("change", () => { load(); loadSurface(); });
     await load();
+    await loadSurface();
   }
+}
+
+// The pressure on the body (the server's sample per triangle), seen from upstream: the triangles
+// projected on the (y, z) plane of the CFD axes, farthest first, coloured blue (low) to red (high).
+function drawSurface(s) {
+  const W = 380, H = 300, P = s.positions_m, I = s.indices;
+  let y0 = Infinity, y1 = -Infinity, z0 = Infinity, z1 = -Infinity;
+  for (let k = 0; k < P.length; k += 3) {
+    y0 = Math.min(y0, P[k + 1]); y1 = Math.max(y1, P[k + 1]); z0 = Math.min(z0, P[k + 2]); z1 = Math.max(z1, P[k + 2]);
+  }
+  const scale = 0.9 * Math.min(W / Math.max(y1 - y0, 1e-9), H / Math.max(z1 - z0, 1e-9));
+  // seen from upstream (looking along +x, z up): y to the left
+  const sx = (y) => W / 2 - (y - 0.5 * (y0 + y1)) * scale, sy = (z) => H / 2 - (z - 0.5 * (z0 + z1)) * scale;
+  const order = [...Array(s.triangles).keys()].map((t) => [t, P[3 * I[3 * t]] + P[3 * I[3 * t + 1]] + P[3 * I[3 * t + 2]]]);
+  order.sort((a, b) => b[1] - a[1]);  // larger x (downstream, farther) first
+  const cv = Object.assign(document.createElement("canvas"), { width: W, height: H });
+  cv.dataset.surface = s.label;
+  const g = cv.getContext("2d");
+  g.fillStyle = "#fff"; g.fillRect(0, 0, W, H);
+  const lo = s.min ?? 0, hi = s.max ?? 1, mid = 0.5 * (lo + hi), half = Math.max(0.5 * (hi - lo), 1e-12);
+  for (const [t] of order) {
+    const p = s.pressure_pa[t];
+    let rgb = [150, 150, 150];
+    if (p != null) {
+      const u = Math.max(-1, Math.min(1, (p - mid) / half));
+      rgb = u < 0 ? [255 * (1 + u), 255 * (1 + u), 255] : [255, 255 * (1 - u), 255 * (1 - u)];
+    }
+    g.fillStyle = g.strokeStyle = `rgb(${rgb.map(Math.round).join(",")})`;
+    g.beginPath();
+    for (let k = 0; k < 3; k++) {
+      const v = I[3 * t + k];
+      (k ? g.lineTo : g.moveTo).call(g, sx(P[3 * v + 1]), sy(P[3 * v + 2]));
+    }
+    g.closePath(); g.fill(); g.stroke();
+  }
+  const wrap = document.createElement("div");
+  wrap.append(cv, Object.assign(document.createElement("div"), { className: "caption",
+    textContent: `pressure on the body seen from upstream, ${s.label}: ${num(lo)} (blue) to ${num(hi)} Pa (red); q = ${num(s.dynamic_pressure_pa)} Pa` }));
+  return wrap;
 }
 
 // A blue–white–red map of the slice's pressure (the server's numbers; min and max of the fluid

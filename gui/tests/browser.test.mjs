@@ -381,6 +381,34 @@ try {
     return { colours: colours.size, dark };
   });
   check(slice.colours > 10 && slice.dark > 0, `flow slice drawn: ${slice.colours} colours, ${slice.dark} body pixels`);
+  // the pressure on the body: drawn, and the server's numbers are physical — the triangles facing the
+  // flow (normal against +x, CFD axes) carry a higher mean pressure than those facing downstream
+  await page.waitForSelector("#test-view canvas[data-surface]", { timeout: 30000 });
+  const surface = await page.evaluate(async () => {
+    const label = document.getElementById("slice-run").value, test = document.getElementById("test-view").dataset.test;
+    const token = new URLSearchParams(location.search).get("token");
+    const s = await (await fetch(`/api/tests/${test}/runs/${encodeURIComponent(label)}/surface?token=${token}`)).json();
+    const P = s.positions_m, I = s.indices;
+    let up = 0, nUp = 0, down = 0, nDown = 0;
+    for (let t = 0; t < s.triangles; t++) {
+      const p = s.pressure_pa[t];
+      if (p == null) continue;
+      const a = I.slice(3 * t, 3 * t + 3).map((v) => P.slice(3 * v, 3 * v + 3));
+      const u = a[1].map((x, i) => x - a[0][i]), w = a[2].map((x, i) => x - a[0][i]);
+      const nx = u[1] * w[2] - u[2] * w[1];
+      if (nx < 0) { up += p; nUp++; } else { down += p; nDown++; }
+    }
+    const cv = document.querySelector("#test-view canvas[data-surface]");
+    const d = cv.getContext("2d").getImageData(0, 0, cv.width, cv.height).data;
+    let drawn = 0;
+    for (let i = 0; i < d.length; i += 4) if (d[i] !== 255 || d[i + 1] !== 255 || d[i + 2] !== 255) drawn++;
+    return { up: up / nUp, down: down / nDown, drawn: drawn / (cv.width * cv.height), sampled: s.triangles - s.unsampled, triangles: s.triangles };
+  });
+  check(surface.sampled > 0.9 * surface.triangles && surface.drawn > 0.05,
+    `surface pressure drawn (${(100 * surface.drawn).toFixed(0)} % of the canvas, ${surface.sampled}/${surface.triangles} triangles sampled)`);
+  check(surface.up > surface.down, `windward mean pressure ${surface.up.toFixed(0)} Pa > leeward ${surface.down.toFixed(0)} Pa`);
+  await page.evaluate(() => document.querySelector("#test-view canvas[data-slice]").scrollIntoView());
+  await page.screenshot({ path: join(outDir, "gui_flow.png") });
   // the union export runs as a job: its steps are shown, cancel stops it
   await page.selectOption("#export-surface", "union");
   await page.click("#export");

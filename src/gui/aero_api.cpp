@@ -440,7 +440,10 @@ Vtr read_vtr(const fs::path& file) {
 
 }  // namespace
 
-json flow_slice(const fs::path& db, const std::string& name, const std::string& label) {
+namespace {
+
+// A run's folder and its last flow field (404 when there is none).
+std::pair<fs::path, fs::path> run_field(const fs::path& db, const std::string& name, const std::string& label) {
   const aero::TestRecord t = find_test(db, name);
   std::optional<aero::RunRecord> run;
   for (const auto& r : open_db(db).runs(t.id))
@@ -453,6 +456,128 @@ json flow_slice(const fs::path& db, const std::string& name, const std::string& 
   for (const auto& e : fs::directory_iterator(dir / "output" / "fields", ec))
     if (e.path().extension() == ".vtr" && (last.empty() || e.path().filename() > last.filename())) last = e.path();
   if (last.empty()) throw ApiError(404, fmt::format("run {}: no flow field written (is it complete?)", label));
+  return {dir, last};
+}
+
+// The bodies of fast-flow's bodies.vtp (raw appended, UInt64 headers): points, triangles.
+struct Surface {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<std::array<std::int32_t, 3>> triangles;
+};
+
+Surface read_bodies_vtp(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  const std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto fail = [&](const std::string& why) { throw RuntimeError(fmt::format("{}: {}", file.string(), why)); };
+  if (s.find("header_type=\"UInt64\"") == std::string::npos || s.find("encoding=\"raw\"") == std::string::npos)
+    fail("not a raw appended VTK file with UInt64 headers");
+  const auto data_tag = s.find("<AppendedData");
+  const auto underscore = data_tag == std::string::npos ? data_tag : s.find('_', s.find('>', data_tag));
+  if (underscore == std::string::npos) fail("no appended data");
+  const std::size_t base = underscore + 1;
+  auto block = [&](const std::string& name) {
+    const auto at = s.find("Name=\"" + name + "\"");
+    if (at == std::string::npos || at > data_tag) fail("no " + name);
+    const std::string tag = s.substr(s.rfind('<', at), s.find('>', at) - s.rfind('<', at));
+    const std::size_t offset = base + std::stoull(attribute(tag, "offset"));
+    std::uint64_t bytes = 0;
+    if (offset + 8 > s.size()) fail("truncated");
+    std::memcpy(&bytes, s.data() + offset, 8);
+    if (offset + 8 + bytes > s.size()) fail("truncated");
+    return std::string_view(s.data() + offset + 8, bytes);
+  };
+  Surface out;
+  const auto pts = block("Points");
+  out.points.resize(pts.size() / 24);
+  for (std::size_t k = 0; k < out.points.size(); ++k) std::memcpy(out.points[k].data(), pts.data() + 24 * k, 24);
+  const auto conn = block("connectivity"), offs = block("offsets");
+  std::vector<std::int32_t> c(conn.size() / 4), o(offs.size() / 4);
+  std::memcpy(c.data(), conn.data(), 4 * c.size());
+  std::memcpy(o.data(), offs.data(), 4 * o.size());
+  std::int32_t from = 0;
+  for (const std::int32_t to : o) {
+    if (to - from != 3 || to > static_cast<std::int32_t>(c.size())) fail("a polygon that is not a triangle");
+    std::array<std::int32_t, 3> t{c[static_cast<std::size_t>(from)], c[static_cast<std::size_t>(from) + 1],
+                                  c[static_cast<std::size_t>(from) + 2]};
+    for (const auto i : t)
+      if (i < 0 || i >= static_cast<std::int32_t>(out.points.size())) fail("a vertex index out of range");
+    out.triangles.push_back(t);
+    from = to;
+  }
+  return out;
+}
+
+// The index of the cell of [faces] holding x (clamped to the grid).
+int cell_of(const std::vector<double>& faces, double x) {
+  const auto it = std::upper_bound(faces.begin(), faces.end(), x);
+  const auto i = static_cast<int>(it - faces.begin()) - 1;
+  return std::clamp(i, 0, static_cast<int>(faces.size()) - 2);
+}
+
+}  // namespace
+
+json surface_pressure(const fs::path& db, const std::string& name, const std::string& label) {
+  const auto [dir, field] = run_field(db, name, label);
+  const fs::path vtp = field.parent_path() / "bodies.vtp";
+  if (!fs::is_regular_file(vtp)) throw ApiError(404, fmt::format("run {}: no bodies.vtp beside its field", label));
+  const Surface surf = read_bodies_vtp(vtp);
+  const Vtr v = read_vtr(field);
+  const auto& p = v.cells.at("pressure");
+  const auto solid = v.cells.find("solid");
+  auto index = [&](int i, int j, int k) {
+    return static_cast<std::size_t>(i) +
+           static_cast<std::size_t>(v.nx) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(v.ny) * k);
+  };
+  json positions = json::array(), indices = json::array(), pressure = json::array();
+  for (const auto& x : surf.points)
+    for (int k = 0; k < 3; ++k) positions.push_back(static_cast<float>(x(k)));
+  double lo = INFINITY, hi = -INFINITY;
+  std::size_t unsampled = 0;
+  for (const auto& t : surf.triangles) {
+    for (const auto i : t) indices.push_back(i);
+    const Eigen::Vector3d a = surf.points[static_cast<std::size_t>(t[0])],
+                          b = surf.points[static_cast<std::size_t>(t[1])],
+                          c = surf.points[static_cast<std::size_t>(t[2])];
+    const Eigen::Vector3d centre = (a + b + c) / 3;
+    Eigen::Vector3d n = (b - a).cross(c - a);
+    n = n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::Zero();
+    // the first fluid cell outward along the normal, within three cells of the surface
+    double value = NAN;
+    int i = cell_of(v.x, centre.x()), j = cell_of(v.y, centre.y()), k = cell_of(v.z, centre.z());
+    const double h = v.x[static_cast<std::size_t>(i) + 1] - v.x[static_cast<std::size_t>(i)];
+    for (int step = 1; step <= 6 && !std::isfinite(value); ++step) {
+      const Eigen::Vector3d q = centre + 0.5 * step * h * n;
+      i = cell_of(v.x, q.x());
+      j = cell_of(v.y, q.y());
+      k = cell_of(v.z, q.z());
+      const std::size_t cell = index(i, j, k);
+      if (solid == v.cells.end() || solid->second[cell] < 0.5) value = p[cell];
+    }
+    if (!std::isfinite(value)) ++unsampled;
+    pressure.push_back(finite(value));
+    if (std::isfinite(value)) {
+      lo = std::min(lo, value);
+      hi = std::max(hi, value);
+    }
+  }
+  const aero::RunDescriptor d = aero::read_run_descriptor(dir);
+  const double q = 0.5 * d.inputs.density_kg_m3 * d.inputs.airspeed_m_s * d.inputs.airspeed_m_s;
+  return {{"test", name},
+          {"label", label},
+          {"file", field.filename().string()},
+          {"time_s", v.time_s},
+          {"triangles", surf.triangles.size()},
+          {"positions_m", positions},
+          {"indices", indices},
+          {"pressure_pa", pressure},
+          {"unsampled", unsampled},
+          {"min", finite(lo)},
+          {"max", finite(hi)},
+          {"dynamic_pressure_pa", q}};
+}
+
+json flow_slice(const fs::path& db, const std::string& name, const std::string& label) {
+  const auto [dir, last] = run_field(db, name, label);
   const Vtr v = read_vtr(last);
   const aero::RunDescriptor d = aero::read_run_descriptor(dir);
   // the cell row whose centre is nearest the cg's y

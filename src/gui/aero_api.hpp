@@ -69,4 +69,10 @@ std::pair<std::string, std::string> report_file(const std::filesystem::path& db,
 // centres), pressure_pa (nz rows of nx), solid (0/1), min, max}. 404 unknown run or no field file.
 nlohmann::json flow_slice(const std::filesystem::path& db, const std::string& name, const std::string& label);
 
+// The pressure on the body of one complete run: its surface (output/fields/bodies.vtp, CFD axes, m)
+// and, per triangle, the pressure of the first fluid cell of the last field outward along the
+// triangle's normal (within 3 cells; null when none): {label, file, time_s, triangles, positions_m,
+// indices, pressure_pa, unsampled, min, max, dynamic_pressure_pa}. 404 unknown run or no field.
+nlohmann::json surface_pressure(const std::filesystem::path& db, const std::string& name, const std::string& label);
+
 }  // namespace fast::gui::aero_api

@@ -567,6 +567,10 @@ std::string Api::label(const std::string& id) {
   return w.spec.name.empty() ? id + "-unsaved" : w.spec.name;
 }
 
+std::string Api::saved_name(const std::string& id) {
+  return find(id).spec.name;
+}
+
 void Api::check_export(const std::string& format, const std::string& frame, const std::string& surface) {
   parse_export_format(format);
   parse_export_frame(frame);

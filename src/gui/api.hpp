@@ -131,6 +131,8 @@ class Api {
   // the label of an aero test made of it (its saved name, else "<id>-unsaved").
   std::shared_ptr<const manikin::ManikinModel> model(const std::string& id);
   std::string label(const std::string& id);
+  // Its saved name (empty when not saved).
+  std::string saved_name(const std::string& id);
   const std::filesystem::path& db_file() const { return db_file_; }
 
  private:

@@ -235,7 +235,7 @@ Server::Server(ServerOptions options) : options_(std::move(options)) {
               if (id.empty()) throw ApiError(400, "id: missing (the working manikin)");
               Api::check_export(format, frame, surface);
               auto model = impl->api.model(id);
-              const std::string name = impl->api.get(id).at("name").get<std::string>();
+              const std::string name = impl->api.saved_name(id);
               return impl->jobs.start(
                   "export", "", fmt::format("{} export of {}", surface, id),
                   [model, name, format, frame, surface](JobContext& job) {
@@ -351,6 +351,9 @@ Server::Server(ServerOptions options) : options_(std::move(options)) {
             }));
   http.Get(R"(/api/tests/([^/]+)/runs/([^/]+)/slice)", json_route([impl, id_of](const httplib::Request& req) {
              return aero_api::flow_slice(impl->api.db_file(), id_of(req), std::string(req.matches[2]));
+           }));
+  http.Get(R"(/api/tests/([^/]+)/runs/([^/]+)/surface)", json_route([impl, id_of](const httplib::Request& req) {
+             return aero_api::surface_pressure(impl->api.db_file(), id_of(req), std::string(req.matches[2]));
            }));
   http.Get(R"(/api/tests/([^/]+)/report/([^/]+))", [impl, id_of](const httplib::Request& req, httplib::Response& res) {
     impl->answer(res, [&](httplib::Response& r) {
