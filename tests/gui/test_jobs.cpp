@@ -477,3 +477,86 @@ TEST(GuiJobRegistry, LimitsKeysFailuresAndForgetting) {
 }
 
 }  // namespace
+
+namespace {
+
+// The flow views of a run of the real fast-flow (built beside this test; skipped otherwise): a tiny
+// test at α = 90° (6 cells per body length, 2 body lengths of flow). The numbers are checked against
+// physics, not against the server: the pressure in the fluid stays within what the free stream can
+// give (below about 1.3 q: stagnation is q, plus the start-up transient of so short a run), the
+// body's cells lie in the slice near the cg, and the side of the body facing the flow carries a
+// higher mean pressure than the side facing downstream.
+TEST_F(GuiJobs, FlowSliceAndSurfacePressureOfARealRun) {
+  char buf[4096] = {};
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  const fs::path solver =
+      fs::path(std::string(buf, n > 0 ? static_cast<std::size_t>(n) : 0)).parent_path() / "fast-flow";
+  if (!fs::exists(solver)) GTEST_SKIP() << "fast-flow not built beside this test (" << solver << ")";
+  dir_ = aero_test::scratch("gui-real");
+  fast::gui::ServerOptions o;
+  o.port = 0;
+  o.db_file = dir_ / "fast.db";
+  o.solver = solver;
+  server_ = std::make_unique<fast::gui::Server>(o);
+  port_ = server_->bind();
+  thread_ = std::thread([this] { server_->run(); });
+  ASSERT_TRUE(server_->wait_until_running(10));
+  client_ = std::make_unique<httplib::Client>("127.0.0.1", port_);
+  client_->set_read_timeout(120, 0);
+  auth_ = {{"X-Fast-Token", server_->token()}};
+  const std::string id = manikin();
+  call("POST", "/api/tests",
+       {{"id", id}, {"name", "real"}, {"alpha", "90"}, {"speed_m_s", 40}, {"grid", 6}, {"flow_lengths", 2}});
+  const auto ev = events(call("POST", "/api/jobs/aero-run", {{"test", "real"}}).at("id").get<std::string>());
+  ASSERT_EQ(ev.back().data.at("state"), "done") << ev.back().data.dump();
+  const auto t = fast::aero::load_test(dir_ / "fast.db", "real");
+  ASSERT_EQ(t.runs.size(), 1u);
+  const std::string label = t.runs[0].label;
+  const double q = 0.5 * t.record.density_kg_m3 * 40 * 40;
+
+  const json s = call("GET", "/api/tests/real/runs/" + label + "/slice");
+  const int nx = s.at("nx"), nz = s.at("nz");
+  ASSERT_EQ(s.at("pressure_pa").size(), static_cast<std::size_t>(nz));
+  ASSERT_EQ(s.at("pressure_pa")[0].size(), static_cast<std::size_t>(nx));
+  ASSERT_EQ(s.at("x_m").size(), static_cast<std::size_t>(nx));
+  for (int i = 1; i < nx; ++i) EXPECT_GT(s.at("x_m")[i].get<double>(), s.at("x_m")[i - 1].get<double>());
+  int solid = 0;
+  for (const auto& row : s.at("solid"))
+    for (const auto& c : row) solid += c.get<int>();
+  EXPECT_GT(solid, 0);
+  EXPECT_LT(s.at("max").get<double>(), 1.3 * q);
+  EXPECT_GT(s.at("max").get<double>(), 0.3 * q);  // a stagnation region ahead of the body
+  EXPECT_LT(s.at("min").get<double>(), 0.0);      // suction beside and behind it
+
+  const json p = call("GET", "/api/tests/real/runs/" + label + "/surface");
+  const std::size_t nt = p.at("triangles");
+  ASSERT_EQ(p.at("indices").size(), 3 * nt);
+  ASSERT_EQ(p.at("pressure_pa").size(), nt);
+  EXPECT_LT(p.at("unsampled").get<std::size_t>(), nt / 10);
+  const auto& pos = p.at("positions_m");
+  const auto& idx = p.at("indices");
+  double up = 0, down = 0;
+  int n_up = 0, n_down = 0;
+  for (std::size_t k = 0; k < nt; ++k) {
+    if (p.at("pressure_pa")[k].is_null()) continue;
+    Eigen::Vector3d v[3];
+    for (int c = 0; c < 3; ++c) {
+      const std::size_t i = idx[3 * k + static_cast<std::size_t>(c)].get<std::size_t>();
+      v[c] = {pos[3 * i].get<double>(), pos[3 * i + 1].get<double>(), pos[3 * i + 2].get<double>()};
+    }
+    const double p_k = p.at("pressure_pa")[k].get<double>();
+    if ((v[1] - v[0]).cross(v[2] - v[0]).x() < 0) {
+      up += p_k;
+      ++n_up;
+    } else {
+      down += p_k;
+      ++n_down;
+    }
+  }
+  ASSERT_GT(n_up, 0);
+  ASSERT_GT(n_down, 0);
+  EXPECT_GT(up / n_up, down / n_down + 0.1 * q);
+  refused("GET", "/api/tests/real/runs/none/surface", nullptr, 404);
+}
+
+}  // namespace
