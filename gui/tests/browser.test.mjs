@@ -34,7 +34,8 @@ const { chromium: pw } = await import(join(guiDir, "node_modules", "playwright-c
 const work = mkdtempSync(join(tmpdir(), "fast-gui-test-"));
 mkdirSync(outDir, { recursive: true });
 let server = null, browser = null, failed = false;
-const log = (...a) => console.log("browser test:", ...a);
+const t0 = Date.now();
+const log = (...a) => console.log(`browser test [${((Date.now() - t0) / 1000).toFixed(1)} s]:`, ...a);
 function check(ok, what) {
   if (!ok) throw new Error(`check failed: ${what}`);
   log("ok:", what);
@@ -275,7 +276,9 @@ try {
   await page.click("#save");
   await idle(page);
   check(await page.isVisible('#saved li[data-name="jumper"]'), "saved: listed");
-  await page.reload();
+  const tReload = Date.now();
+  await page.reload({ timeout: 45000 });  // a navigation, like goto: the page and three.js again (slow under load)
+  log(`reloaded in ${((Date.now() - tReload) / 1000).toFixed(1)} s`);
   await page.waitForFunction(() => document.body.dataset.ready === "1", null, { timeout: 45000 });
   await page.click('#saved li[data-name="jumper"] button[data-action="load"]');
   await idle(page);

@@ -71,6 +71,25 @@ std::string mime_type(const std::filesystem::path& p) {
   return "application/octet-stream";
 }
 
+// Debian's cpp-httplib compresses with brotli at its default quality (11) whenever a client accepts
+// it: seconds per megabyte (three.module.js, 660 kB: 2.7 s against 0.03 s with gzip on a loaded
+// 2-core machine), which made page loads and the report slow. Drop "br" from Accept-Encoding so that
+// gzip (or nothing) is used; httplib looks for the substring "br".
+void without_brotli(httplib::Request& req) {
+  const auto it = req.headers.find("Accept-Encoding");
+  if (it == req.headers.end() || it->second.find("br") == std::string::npos) return;
+  std::string kept;
+  std::size_t from = 0;
+  while (from <= it->second.size()) {
+    const std::size_t comma = std::min(it->second.find(',', from), it->second.size());
+    std::string item = it->second.substr(from, comma - from);
+    item.erase(0, item.find_first_not_of(" \t"));
+    if (!item.empty() && item.find("br") == std::string::npos) kept += (kept.empty() ? "" : ", ") + item;
+    from = comma + 1;
+  }
+  it->second = kept;
+}
+
 json parse_body(const httplib::Request& req) {
   if (req.body.empty()) return json::object();
   try {
@@ -129,6 +148,7 @@ Server::Server(ServerOptions options) : options_(std::move(options)) {
   http.set_default_headers({{"X-Content-Type-Options", "nosniff"}, {"Referrer-Policy", "no-referrer"}});
   // The token guards the API before anything else is read.
   http.set_pre_routing_handler([token](const httplib::Request& req, httplib::Response& res) {
+    without_brotli(const_cast<httplib::Request&>(req));  // the request is httplib's own, not shared
     if (req.path.rfind("/api/", 0) != 0) return httplib::Server::HandlerResponse::Unhandled;
     const std::string given =
         req.has_header("X-Fast-Token") ? req.get_header_value("X-Fast-Token") : req.get_param_value("token");

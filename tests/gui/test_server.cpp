@@ -512,3 +512,22 @@ TEST(GuiApi, NormalQuantileAndPresets) {
 }
 
 }  // namespace
+
+namespace {
+
+// Brotli (httplib's quality 11: seconds per megabyte) is never chosen, whatever the client accepts;
+// gzip still is.
+TEST_F(GuiServer, AnswersWithGzipNotBrotli) {
+  for (const char* accept : {"gzip, deflate, br, zstd", "br", "br;q=1.0, gzip;q=0.5"}) {
+    httplib::Headers h = auth_;
+    h.emplace("Accept-Encoding", accept);
+    const auto r = client_->Get("/api/info", h);
+    ASSERT_TRUE(r) << accept;
+    EXPECT_EQ(r->status, 200);
+    EXPECT_NE(r->get_header_value("Content-Encoding"), "br") << accept;
+    EXPECT_EQ(r->get_header_value("Content-Encoding"), std::string(accept) == "br" ? "" : "gzip") << accept;
+    EXPECT_TRUE(json::parse(r->body, nullptr, false).contains("poses"));
+  }
+}
+
+}  // namespace
