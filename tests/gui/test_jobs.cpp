@@ -315,6 +315,26 @@ TEST_F(GuiJobs, RefusesBadTestRequestsAndChangesNothing) {
   EXPECT_TRUE(call("GET", "/api/jobs").empty());
 }
 
+// The cluster back ends are offered only when the workspace's fast.toml [run] names one (nothing is
+// started here: no Slurm in these tests); a bad fast.toml is a one-line 400.
+TEST_F(GuiJobs, ClusterBackEndsComeFromTheWorkspaceConfiguration) {
+  start(false);
+  EXPECT_EQ(call("GET", "/api/backends").at("backends"), json::array({"local"}));
+  std::ofstream(dir_ / "fast.toml") << "[run]\nbackend = \"slurm\"\njobs = 3\npartition = \"short\"\n";
+  const json b = call("GET", "/api/backends");
+  EXPECT_EQ(b.at("backends"), json::array({"local", "slurm"}));
+  EXPECT_EQ(b.at("default"), "slurm");
+  EXPECT_EQ(b.at("jobs"), 3);
+  const std::string id = manikin();
+  call("POST", "/api/tests", {{"id", id}, {"name", "t"}, {"alpha", "80,100"}, {"grid", 6}});
+  // ssh is a back end, but not this workspace's
+  EXPECT_NE(refused("POST", "/api/jobs/aero-run", {{"test", "t"}, {"backend", "ssh"}}, 400).find("local, slurm"),
+            std::string::npos);
+  std::ofstream(dir_ / "fast.toml") << "[run]\nbackend = \"pbs\"\n";
+  refused("GET", "/api/backends", nullptr, 400);
+  EXPECT_TRUE(call("GET", "/api/jobs").empty());
+}
+
 TEST_F(GuiJobs, CancelStopsARunningAeroRunAndLeavesItResumable) {
   start(true);
   ::setenv("FAKE_SLEEP", "30", 1);  // each run would take 30 s
