@@ -17,6 +17,7 @@
 #include "core/log.hpp"
 #include "core/signals.hpp"
 #include "core/version.hpp"
+#include "dynamics/aero_model.hpp"
 
 namespace fast::aero {
 
@@ -48,6 +49,8 @@ nlohmann::json settings_to_json(const TestSpec& s) {
   j["averaging"] = {{"mser_batch", s.averaging.mser_batch}, {"batches", s.averaging.batches}};
   if (s.averaging.start_time_s) j["averaging"]["start_time_s"] = *s.averaging.start_time_s;
   j["grid_level"] = s.grid;
+  if (!s.rates.empty() || !s.rates_rad_s.empty())
+    j["rates"] = {{"rates", s.rates}, {"rates_rad_s", s.rates_rad_s}, {"rate_alpha", s.rate_alpha}};
   return j;
 }
 
@@ -101,8 +104,8 @@ StoredConfiguration configuration_from_json(const std::string& text) {
   return c;
 }
 
-RunInputs run_inputs(const TestRecord& t, double alpha_deg, double beta_deg) {
-  return {alpha_deg * deg, beta_deg * deg, t.airspeed_m_s, t.density_kg_m3, t.viscosity_m2_s};
+RunInputs run_inputs(const TestRecord& t, double alpha_deg, double beta_deg, const std::array<double, 3>& rate_hat) {
+  return {alpha_deg * deg, beta_deg * deg, t.airspeed_m_s, t.density_kg_m3, t.viscosity_m2_s, rate_hat};
 }
 
 std::filesystem::path run_dir_of(const TestRecord& t, const RunRecord& r) {
@@ -181,7 +184,23 @@ AeroTest create_test(const std::filesystem::path& database, const TestSpec& spec
   if (!(spec.density_kg_m3 > 0))
     throw InputError(
         ErrorContext{.key = "--density", .value = fmt::format("{}", spec.density_kg_m3), .expected = "> 0 kg/m3"});
-  const TestMatrix matrix = parse_test_matrix(spec.alpha, spec.beta);
+  TestMatrix matrix = parse_test_matrix(spec.alpha, spec.beta);
+  // Rate runs: both lists made non-dimensional (p̂ = p b/2V, q̂ = q c/2V, r̂ = r b/2V).
+  {
+    std::vector<RateValue> rates;
+    if (!spec.rates.empty()) rates = parse_rate_list(spec.rates, "--rates");
+    if (!spec.rates_rad_s.empty()) {
+      const auto hat = rate_values_to_hat(parse_rate_list(spec.rates_rad_s, "--rates-rad-s", true), spec.airspeed_m_s,
+                                          c.reference.length_m, c.reference.span_m, "--rates-rad-s");
+      rates.insert(rates.end(), hat.begin(), hat.end());
+    }
+    if (!spec.rate_alpha.empty() && rates.empty())
+      throw InputError(ErrorContext{.key = "--rate-alpha",
+                                    .value = spec.rate_alpha,
+                                    .expected = "--rates or --rates-rad-s as well (the rates to run at these alpha)"});
+    add_rate_runs(matrix, rates,
+                  spec.rate_alpha.empty() ? std::vector<double>{} : parse_angle_list(spec.rate_alpha, "--rate-alpha"));
+  }
   // Grid level or number.
   if (spec.grid == "coarse" || spec.grid == "medium" || spec.grid == "fine") {
     spec.placement.cells_per_length = cells_per_length_for_level(spec.grid);
@@ -228,12 +247,13 @@ AeroTest create_test(const std::filesystem::path& database, const TestSpec& spec
   // All checks before anything is written.
   std::vector<RunRecord> runs;
   for (const auto& p : matrix.points) {
-    const RunInputs in = run_inputs(t, p.alpha_deg, p.beta_deg);
+    const RunInputs in = run_inputs(t, p.alpha_deg, p.beta_deg, p.rate_hat);
     check_run_angles(g, in, spec.placement);
     RunRecord r;
     r.label = run_label(p);
     r.alpha_deg = p.alpha_deg;
     r.beta_deg = p.beta_deg;
+    r.rate_hat = p.rate_hat;
     const auto u = cfd_inflow(g.rotation, {in.airspeed_m_s, in.alpha, in.beta});
     r.inflow_m_s = {u.x(), u.y(), u.z()};
     r.case_dir = (std::filesystem::path("runs") / r.label).string();
@@ -257,13 +277,15 @@ AeroTest create_test(const std::filesystem::path& database, const TestSpec& spec
     write_test_template(folder / "template", g, c);
     for (const auto& r : runs)
       build_run_case(folder / r.case_dir, folder / "template", g, names, c.reference,
-                     run_inputs(t, r.alpha_deg, r.beta_deg), stored.flow);
+                     run_inputs(t, r.alpha_deg, r.beta_deg, r.rate_hat), stored.flow);
     t = db.create_test(t, runs);
   } catch (...) {
     std::error_code ec;
     std::filesystem::remove_all(folder, ec);
     throw;
   }
+  const auto n_rate = std::count_if(runs.begin(), runs.end(), [](const RunRecord& r) { return r.is_rate_run(); });
+  if (n_rate > 0) log::info("test {}: {} of the runs are rate runs (rotating frame about the cg)", t.name, n_rate);
   log::info("test {}: {} runs, grid ~{} cells ({} per body length {:.3g} m), folder {}", t.name, runs.size(),
             g.estimated_cells(), spec.placement.cells_per_length, g.body_length, t.folder);
   return {t, g, db.runs(t.id)};
@@ -386,7 +408,7 @@ TestRunReport run_test(const std::filesystem::path& database, const std::string&
     if (!folder_present) {
       try {
         build_run_case(dir, folder / "template", g, conf.part_names, conf.reference,
-                       run_inputs(t, r.alpha_deg, r.beta_deg), settings.flow);
+                       run_inputs(t, r.alpha_deg, r.beta_deg, r.rate_hat), settings.flow);
         ++report.rebuilt;
         log::warn("run {}: its case folder was missing; rebuilt it from the test template", r.label);
       } catch (const Error& e) {
@@ -504,6 +526,7 @@ std::vector<FitSample> TestResults::samples(const std::string& coefficient) cons
         ErrorContext{.key = "coefficient", .value = coefficient, .expected = "CX, CY, CZ, Cl, Cm, Cn, CL, CD or CYw"});
   std::vector<FitSample> out;
   for (const auto& r : runs) {
+    if (r.is_rate_run()) continue;  // the static fit is of static runs only
     auto it = results.find(r.id);
     if (it == results.end() || !std::isfinite(it->second.mean[k])) continue;
     out.push_back({r.alpha_deg, r.beta_deg, it->second.mean[k], it->second.standard_error[k]});
@@ -527,6 +550,122 @@ const PolynomialFit* FitSet::find(const std::string& c) const {
   return nullptr;
 }
 
+const RateDerivativeFit* FitSet::find_rate(const std::string& key) const {
+  for (const auto& r : rates)
+    if (r.key == key) return &r;
+  return nullptr;
+}
+
+std::optional<double> FitSet::trim_alpha_deg() const {
+  const PolynomialFit* cm = find("Cm");
+  if (!cm || cm->terms.empty() || !(alpha_min_deg < alpha_max_deg)) return std::nullopt;
+  auto f = [&](double a) { return cm->evaluate(a, 0.0); };
+  constexpr int n = 720;
+  std::optional<double> best_stable, best_any;
+  auto closer = [&](const std::optional<double>& old, double a) {
+    return !old || std::abs(a - alpha_center_deg) < std::abs(*old - alpha_center_deg);
+  };
+  double a0 = alpha_min_deg, f0 = f(a0);
+  for (int k = 1; k <= n; ++k) {
+    const double a1 = alpha_min_deg + (alpha_max_deg - alpha_min_deg) * k / n, f1 = f(a1);
+    if (f0 == 0 || f0 * f1 < 0) {
+      double lo = a0, hi = a1, flo = f0;
+      if (f0 != 0)
+        for (int it = 0; it < 100; ++it) {
+          const double mid = 0.5 * (lo + hi), fm = f(mid);
+          if ((fm < 0) == (flo < 0)) {
+            lo = mid;
+            flo = fm;
+          } else {
+            hi = mid;
+          }
+        }
+      const double root = f0 == 0 ? a0 : 0.5 * (lo + hi);
+      const bool stable = f1 < f0;
+      if (stable && closer(best_stable, root)) best_stable = root;
+      if (closer(best_any, root)) best_any = root;
+    }
+    a0 = a1;
+    f0 = f1;
+  }
+  return best_stable ? best_stable : best_any;
+}
+
+RateSlope RateDerivativeFit::at(double a) const {
+  if (alpha_deg.empty()) return {};
+  if (alpha_deg.size() == 1 || a <= alpha_deg.front()) return at_alpha.front();
+  if (a >= alpha_deg.back()) return at_alpha.back();
+  std::size_t k = 1;
+  while (alpha_deg[k] < a) ++k;
+  const double w = (a - alpha_deg[k - 1]) / (alpha_deg[k] - alpha_deg[k - 1]);
+  const RateSlope &l = at_alpha[k - 1], &h = at_alpha[k];
+  RateSlope r;
+  r.slope = (1 - w) * l.slope + w * h.slope;
+  r.intercept = (1 - w) * l.intercept + w * h.intercept;
+  r.standard_error =
+      std::sqrt((1 - w) * (1 - w) * l.standard_error * l.standard_error + w * w * h.standard_error * h.standard_error);
+  r.samples = l.samples + h.samples;
+  return r;
+}
+
+std::vector<RateDerivativeFit> fit_rate_derivatives(const TestResults& res) {
+  // the dynamics' [rates] order (RateIndex): Xq, Zq, Mq, Yp, Yr, Lp, Lr, Np, Nr
+  struct Def {
+    const char* coefficient;
+    int axis;
+  };
+  static constexpr std::array<Def, dynamics::rate_count> defs = {
+      {{"CX", 1}, {"CZ", 1}, {"Cm", 1}, {"CY", 0}, {"CY", 2}, {"Cl", 0}, {"Cl", 2}, {"Cn", 0}, {"Cn", 2}}};
+  const auto& names = coefficient_names();
+  auto index_of = [&](const char* c) {
+    std::size_t k = 0;
+    while (std::string(names[k]) != c) ++k;
+    return k;
+  };
+  // complete runs by (α, β)
+  struct Done {
+    const RunRecord* run;
+    const ResultRecord* result;
+  };
+  std::vector<Done> done;
+  for (const auto& r : res.runs)
+    if (auto it = res.results.find(r.id); it != res.results.end()) done.push_back({&r, &it->second});
+  std::vector<RateDerivativeFit> out;
+  for (std::size_t d = 0; d < defs.size(); ++d) {
+    RateDerivativeFit f;
+    f.key = dynamics::rate_nondimensional_keys[d];
+    f.coefficient = defs[d].coefficient;
+    f.axis = defs[d].axis;
+    const std::size_t c = index_of(defs[d].coefficient), ax = static_cast<std::size_t>(f.axis);
+    // the (α, β) of the rate runs about this axis
+    std::vector<std::pair<double, double>> points;
+    for (const auto& x : done) {
+      const auto& h = x.run->rate_hat;
+      if (h[ax] == 0 || h[(ax + 1) % 3] != 0 || h[(ax + 2) % 3] != 0) continue;
+      const std::pair<double, double> ab{x.run->alpha_deg, x.run->beta_deg};
+      if (std::find(points.begin(), points.end(), ab) == points.end()) points.push_back(ab);
+    }
+    std::sort(points.begin(), points.end());
+    for (const auto& [a, b] : points) {
+      std::vector<RateSample> samples;
+      for (const auto& x : done) {
+        const auto& h = x.run->rate_hat;
+        if (x.run->alpha_deg != a || x.run->beta_deg != b) continue;
+        if (h[(ax + 1) % 3] != 0 || h[(ax + 2) % 3] != 0) continue;  // static (all 0) or this axis only
+        if (!std::isfinite(x.result->mean[c])) continue;
+        samples.push_back({h[ax], x.result->mean[c], x.result->standard_error[c]});
+      }
+      std::set<double> distinct;
+      for (const auto& s : samples) distinct.insert(s.rate_hat);
+      if (distinct.size() < 2) continue;  // e.g. a rate run done while its static run is not
+      f.alpha_deg.push_back(a);
+      f.at_alpha.push_back(fit_rate_slope(samples));
+    }
+    if (!f.alpha_deg.empty()) out.push_back(std::move(f));
+  }
+  return out;
+}
+
 FitSet fit_test(const std::filesystem::path& database, const std::string& name, const FitSettings& s) {
   const TestResults res = load_results(database, name);
   if (res.results.empty())
@@ -541,7 +680,7 @@ FitSet fit_test(const std::filesystem::path& database, const std::string& name, 
   set.inertia_kg_m2 = conf.inertia;
   bool first = true;
   for (const auto& r : res.runs) {
-    if (!res.results.count(r.id)) continue;
+    if (!res.results.count(r.id) || r.is_rate_run()) continue;
     if (first) {
       set.alpha_min_deg = set.alpha_max_deg = r.alpha_deg;
       set.beta_min_deg = set.beta_max_deg = r.beta_deg;
@@ -566,6 +705,9 @@ FitSet fit_test(const std::filesystem::path& database, const std::string& name, 
                        f.rmse, f.loo_rmse, static_cast<std::int64_t>(f.samples)});
     set.fits.push_back(std::move(f));
   }
+  set.rates = fit_rate_derivatives(res);
+  for (const auto& r : res.runs)
+    if (r.is_rate_run()) set.rate_beta_deg = r.beta_deg;
   RunDatabase db = RunDatabase::open(database);
   db.save_fits(res.test.id, records);
   return set;
@@ -637,7 +779,42 @@ std::string aero_model_toml(const FitSet& f, const ModelExportOptions& o) {
     for (const auto& t : p->terms) s += fmt::format(" [{},{}] {:.3g}", t.alpha_power, t.beta_power, t.standard_error);
     s += "\n";
   }
-  s += "\n[rates]   # static CFD tests measure no rate derivatives: all zero\n";
+  s += "\n";
+  if (f.rates.empty()) {
+    s += "[rates]   # static CFD tests measure no rate derivatives: all zero\n";
+    return s;
+  }
+  // The CFD rate derivatives: one value each (the dynamics reads scalars) at the trim of the fit,
+  // every alpha of the rate runs in the comments below.
+  const std::optional<double> trim = f.trim_alpha_deg();
+  const double at = trim.value_or(f.alpha_center_deg);
+  s += "# Rate derivatives from rotating-frame CFD runs (the frame and the body turn about the cg).\n";
+  s += "# Body axes (x head, y right hand, z out of the chest), moments about the cg, per radian of the\n";
+  s += "# non-dimensional rate: p^ = p b/2V, q^ = q c/2V, r^ = r b/2V with b = [reference] span_m,\n";
+  s += "# c = [reference] length_m, V the airspeed; e.g. Cmq = dCm/dq^, Clp = dCl/dp^, Cnr = dCn/dr^.\n";
+  s += "# The moment about the cg of a rate q is q S c Cmq (q c/2V); the forces q S CXq (q c/2V), ....\n";
+  s += fmt::format("# Each is the slope against the rate at beta = {} deg: weighted least squares over the rate\n",
+                   num(f.rate_beta_deg));
+  s += "# runs and the static run at the same alpha (fast aero fit; docs/aero.md, \"Rate runs\").\n";
+  s += "[rates]\n";
+  s += "axes = \"body\"\n";
+  s += "reference_point = \"cg\"\n";
+  s += fmt::format("alpha_deg = {}   # {}\n", num(at),
+                   trim ? "the trim of the fitted Cm (Cm = 0, dCm/dalpha < 0), linear in alpha between the rate runs"
+                        : "alpha_center (the fitted Cm has no trim in the fitted range)");
+  s += fmt::format("source = {}\n", quoted(fmt::format("rotating-frame CFD runs of aero test {}", f.test.name)));
+  for (const auto& r : f.rates) {
+    const RateSlope v = r.at(at);
+    s += fmt::format("{} = {}   # +- {:.3g} (1 SE)\n", r.key, num(v.slope), v.standard_error);
+  }
+  s += "# By alpha (deg): value +- SE [runs]\n";
+  for (const auto& r : f.rates) {
+    s += fmt::format("#   {}:", r.key);
+    for (std::size_t k = 0; k < r.alpha_deg.size(); ++k)
+      s += fmt::format(" {}: {:.5g} +- {:.3g} [{}]{}", num(r.alpha_deg[k]), r.at_alpha[k].slope,
+                       r.at_alpha[k].standard_error, r.at_alpha[k].samples, k + 1 < r.alpha_deg.size() ? ";" : "");
+    s += "\n";
+  }
   return s;
 }
 
@@ -681,6 +858,12 @@ nlohmann::json test_json(const std::filesystem::path& database, const std::strin
                       {"started_at", r.started_at},
                       {"finished_at", r.finished_at},
                       {"wall_s", r.wall_s}};
+    if (r.is_rate_run()) {
+      StoredConfiguration sc = configuration_from_json(t.configuration_json);
+      const auto w = body_rates_rad_s(r.rate_hat, t.airspeed_m_s, sc.reference);
+      rj["rate_hat"] = r.rate_hat;  // p b/2V, q c/2V, r b/2V
+      rj["body_rates_rad_s"] = {w.x(), w.y(), w.z()};
+    }
     ++counts[to_string(r.status)];
     if (auto it = res.results.find(r.id); it != res.results.end()) {
       const auto& rr = it->second;

@@ -34,6 +34,12 @@ struct TestSpec {
   std::string manikin;              // a manikin of the workspace, or a configuration file (.toml)
   std::string alpha = "60:120:10";  // deg, list or range (test_matrix.hpp)
   std::string beta = "0";           // deg
+  // Rate runs (docs/aero.md "Rate runs"): rate lists (test_matrix.hpp syntax), non-dimensional
+  // ("q=-0.05,0.05") and/or in rad/s (converted with the reference length c, span b and V); at the α
+  // of rate_alpha (a subset of `alpha`; empty: every α) and the β of the matrix nearest 0.
+  std::string rates;        // --rates
+  std::string rates_rad_s;  // --rates-rad-s
+  std::string rate_alpha;   // --rate-alpha
   double airspeed_m_s = 50;
   std::optional<double> reynolds;        // V c / ν with c the reference length; sets ν
   std::optional<double> viscosity_m2_s;  // kinematic; default 1.5e-5 (air, 15 °C) unless reynolds
@@ -119,6 +125,20 @@ struct FitSettings {
   std::optional<double> alpha_center_deg;  // default: the test's reference α
 };
 
+// One rate derivative of the dynamics' [rates] table (its non-dimensional key: CXq, CZq, Cmq, CYp,
+// CYr, Clp, Clr, Cnp, Cnr): ∂C/∂r̂ in body axes about the cg, r̂ = p b/2V, q c/2V or r b/2V, at each α
+// of the test's rate runs (β = rate_beta_deg), per fit_rate_slope (fit.hpp).
+struct RateDerivativeFit {
+  std::string key;          // "Cmq"
+  std::string coefficient;  // "Cm"
+  int axis = 1;             // 0 p, 1 q, 2 r
+  std::vector<double> alpha_deg;
+  std::vector<RateSlope> at_alpha;
+  // Linear in α between the α of the rate runs, held beyond them; the SE the same way (independent
+  // errors: √((1−w)²σ₁² + w²σ₂²)). NaN when there is no α.
+  RateSlope at(double alpha_deg) const;
+};
+
 struct FitSet {
   TestRecord test;
   std::vector<PolynomialFit> fits;  // CX, CY, CZ, Cl, Cm, Cn, CL, CD, CYw
@@ -127,8 +147,18 @@ struct FitSet {
   double mass_kg = 0;
   Eigen::Matrix3d inertia_kg_m2 = Eigen::Matrix3d::Zero();
   double alpha_min_deg = 0, alpha_max_deg = 0, beta_min_deg = 0, beta_max_deg = 0;  // of the fitted runs
+  std::vector<RateDerivativeFit> rates;  // empty: the test has no complete rate runs
+  double rate_beta_deg = 0;
   const PolynomialFit* find(const std::string& coefficient) const;
+  const RateDerivativeFit* find_rate(const std::string& key) const;
+  // The statically stable C_m(α, 0) = 0 of the fitted C_m in the fitted α range nearest alpha_center
+  // (any root when none is stable); nullopt when C_m has no root there.
+  std::optional<double> trim_alpha_deg() const;
 };
+
+// The rate derivatives of a test's complete rate runs (with the static runs at the same α, β); empty
+// when there are none. Needs at least two distinct rates (0 included) per α and axis.
+std::vector<RateDerivativeFit> fit_rate_derivatives(const TestResults& results);
 // Fit every coefficient of a test's complete runs and store the fits. InputError when no run is done.
 FitSet fit_test(const std::filesystem::path& database, const std::string& name, const FitSettings& settings = {});
 
@@ -137,7 +167,10 @@ struct ModelExportOptions {
   std::optional<double> density_kg_m3;  // [condition] density_kg_m3 instead
   double gravity_m_s2 = 9.80665;
 };
-// The dynamics aero-model TOML ([reference], [mass], [condition], [coefficients], [rates]).
+// The dynamics aero-model TOML ([reference], [mass], [condition], [coefficients], [rates]). [rates]
+// holds the CFD rate derivatives at the trim α of the fit (FitSet::trim_alpha_deg, else alpha_center)
+// with its convention stated (axes, reference_point, alpha_deg, source) and every α's values and
+// standard errors in comments; without rate runs it is empty (all zero).
 std::string aero_model_toml(const FitSet& fits, const ModelExportOptions& options = {});
 void write_aero_model(const std::filesystem::path& file, const FitSet& fits, const ModelExportOptions& options = {});
 

@@ -101,6 +101,10 @@ TestGeometry place_configuration(const AeroConfiguration& c, double alpha_ref, d
   return g;
 }
 
+Vec3<Body> body_rates_rad_s(const std::array<double, 3>& h, double V, const ReferenceGeometry& ref) {
+  return Vec3<Body>(h[0] * 2 * V / ref.span_m, h[1] * 2 * V / ref.length_m, h[2] * 2 * V / ref.span_m);
+}
+
 double inflow_angle(const TestGeometry& g, const RunInputs& run) {
   const Vec3<Cfd> u = cfd_inflow(g.rotation, {1.0, run.alpha, run.beta});
   return std::acos(std::clamp(u.x() / u.norm(), -1.0, 1.0));
@@ -141,6 +145,8 @@ FlowCase make_flow_case(const TestGeometry& g, const std::vector<std::string>& p
   fc.moment_reference_m = g.cg();
   fc.dynamic_pressure_Pa = dynamic_pressure(run.density_kg_m3, run.airspeed_m_s);
   fc.reference = reference;
+  if (run.is_rate_run())
+    fc.frame = RotatingFrame{g.rotation * body_rates_rad_s(run.rate_hat, run.airspeed_m_s, reference), g.cg()};
   return fc;
 }
 
@@ -264,6 +270,10 @@ void write_run_descriptor(const std::filesystem::path& run_dir, const RunDescrip
   j["case_file"] = d.case_file;
   j["output_dir"] = d.output_dir;
   j["end_time_s"] = d.end_time_s;
+  if (d.inputs.is_rate_run()) {
+    j["rate_hat"] = d.inputs.rate_hat;
+    j["body_rates_rad_s"] = vec_json(body_rates_rad_s(d.inputs.rate_hat, d.inputs.airspeed_m_s, d.reference).v);
+  }
   write_file_atomic(run_dir / "aero_run.json", j.dump(2));
 }
 
@@ -287,6 +297,7 @@ RunDescriptor read_run_descriptor(const std::filesystem::path& run_dir) {
     d.case_file = j.at("case_file").get<std::string>();
     d.output_dir = j.at("output_dir").get<std::string>();
     d.end_time_s = j.at("end_time_s").get<double>();
+    if (j.contains("rate_hat")) d.inputs.rate_hat = j.at("rate_hat").get<std::array<double, 3>>();
     return d;
   } catch (const nlohmann::json::exception& e) {
     throw InputError(

@@ -14,6 +14,10 @@
 //   stretched geometrically (ratio ≤ growth) outside up to `max_spacing_factor · D`.
 // Per run (build_run_case): the inflow u∞ = cfd_inflow(R_cb, {V, α, β}); the run is refused when the
 //   inflow is more than max_inflow_angle_deg from +x_c (the grid was built for the reference angles).
+//   A rate run (non-zero p̂, q̂, r̂) turns the frame with the body in it: body rates
+//   ω_b = (p̂ 2V/b, q̂ 2V/c, r̂ 2V/b) rad/s, Ω = R_cb ω_b in CFD axes (the same rotation as any vector
+//   of the test), about the cg (the moment reference point): the case's [frame] section. u∞ stays
+//   the free stream relative to the body at the cg; the solver adds −Ω × (x − cg) on inflow faces.
 //
 // Case directory (one per run, runs/<label>/):
 //   case.toml        the flow case (written by write_case_toml, case_writer.hpp)
@@ -25,6 +29,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -91,7 +96,19 @@ struct RunInputs {
   double alpha = 0, beta = 0;  // rad
   double airspeed_m_s = 0;
   double density_kg_m3 = 1.225;
-  double viscosity_m2_s = 1.5e-5;  // kinematic
+  double viscosity_m2_s = 1.5e-5;    // kinematic
+  std::array<double, 3> rate_hat{};  // p̂ = p b/2V, q̂ = q c/2V, r̂ = r b/2V (body axes); all 0: static
+  bool is_rate_run() const { return rate_hat[0] != 0 || rate_hat[1] != 0 || rate_hat[2] != 0; }
+};
+
+// Body-axis angular rates (rad/s) of non-dimensional ones: p = p̂ 2V/b, q = q̂ 2V/c, r = r̂ 2V/b.
+Vec3<frame::Body> body_rates_rad_s(const std::array<double, 3>& rate_hat, double airspeed_m_s,
+                                   const ReferenceGeometry& reference);
+
+// A rotating frame of a rate run (the flow case's [frame]): angular velocity and centre, CFD axes.
+struct RotatingFrame {
+  Vec3<frame::Cfd> rotation_rad_s;  // Ω
+  Vec3<frame::Cfd> center_m;        // the cg
 };
 
 // Everything a run's case needs, assembled from the test geometry and the run inputs.
@@ -108,6 +125,7 @@ struct FlowCase {
   Vec3<frame::Cfd> moment_reference_m;                      // the cg
   double dynamic_pressure_Pa = 0;
   ReferenceGeometry reference;
+  std::optional<RotatingFrame> frame;  // rate runs only
 };
 
 // Angle between the inflow of a run and +x_c, rad.

@@ -77,6 +77,13 @@ std::string case_toml(const FlowCase& c) {
     s += fmt::format("name = \"{}\"\nmesh = \"{}\"\n", name, file);
     s += fmt::format("reference_point_m = {}\n\n", vec(c.moment_reference_m));
   }
+  // A rate run: the frame turns with the body about the cg (the solver's rotating-frame section).
+  if (c.frame) {
+    s += "# Rate run: the frame (and the body fixed in it) turns at rotation_rad_s about center_m (the cg).\n";
+    s += "[frame]\n";
+    s += fmt::format("rotation_rad_s = {}\n", vec(c.frame->rotation_rad_s));
+    s += fmt::format("center_m = {}\n\n", vec(c.frame->center_m));
+  }
   s += "[les]\n";
   s += fmt::format("model = \"{}\"\n", c.sgs_model);
   return s;

@@ -80,6 +80,12 @@ CREATE TABLE aero_fits(
                                           // version 2: the batch job of a run's latest attempt
                                           R"sql(
 ALTER TABLE aero_runs ADD COLUMN job TEXT NOT NULL DEFAULT '';
+)sql",
+                                          // version 3: rate runs (non-dimensional body rates; 0 = static)
+                                          R"sql(
+ALTER TABLE aero_runs ADD COLUMN p_hat REAL NOT NULL DEFAULT 0;
+ALTER TABLE aero_runs ADD COLUMN q_hat REAL NOT NULL DEFAULT 0;
+ALTER TABLE aero_runs ADD COLUMN r_hat REAL NOT NULL DEFAULT 0;
 )sql"};
   return m;
 }
@@ -129,7 +135,7 @@ TestRecord read_test(const db::Statement& st) {
 
 constexpr const char* run_columns =
     "id, test_id, label, alpha_deg, beta_deg, inflow_m_s, case_dir, status, reason, attempts, solver_version, "
-    "started_at, finished_at, wall_s, job";
+    "started_at, finished_at, wall_s, job, p_hat, q_hat, r_hat";
 
 RunRecord read_run(const db::Statement& st) {
   RunRecord r;
@@ -149,6 +155,7 @@ RunRecord read_run(const db::Statement& st) {
   r.finished_at = st.column_text(12);
   r.wall_s = st.column_double(13);
   r.job = st.column_text(14);
+  for (int k = 0; k < 3; ++k) r.rate_hat[static_cast<std::size_t>(k)] = st.column_double(15 + k);
   return r;
 }
 
@@ -243,11 +250,12 @@ TestRecord RunDatabase::create_test(TestRecord t, std::vector<RunRecord> runs) {
     st.run();
     t.id = db_.last_insert_rowid();
     auto ins = db_.prepare(
-        "INSERT INTO aero_runs(test_id, label, alpha_deg, beta_deg, inflow_m_s, case_dir, status) "
-        "VALUES (?1, ?2, ?3, ?4, ?5, ?6, 'pending')");
+        "INSERT INTO aero_runs(test_id, label, alpha_deg, beta_deg, inflow_m_s, case_dir, status, p_hat, q_hat, "
+        "r_hat) VALUES (?1, ?2, ?3, ?4, ?5, ?6, 'pending', ?7, ?8, ?9)");
     for (auto& r : runs) {
       ins.bind(1, t.id).bind(2, r.label).bind(3, r.alpha_deg).bind(4, r.beta_deg);
       ins.bind(5, nlohmann::json(r.inflow_m_s).dump()).bind(6, r.case_dir);
+      ins.bind(7, r.rate_hat[0]).bind(8, r.rate_hat[1]).bind(9, r.rate_hat[2]);
       ins.run();
     }
   });
@@ -293,8 +301,8 @@ bool RunDatabase::delete_test(const std::string& name) {
 
 std::vector<RunRecord> RunDatabase::runs(std::int64_t test_id) {
   std::vector<RunRecord> out;
-  auto st =
-      db_.prepare(fmt::format("SELECT {} FROM aero_runs WHERE test_id = ?1 ORDER BY beta_deg, alpha_deg", run_columns));
+  auto st = db_.prepare(fmt::format(
+      "SELECT {} FROM aero_runs WHERE test_id = ?1 ORDER BY beta_deg, alpha_deg, p_hat, q_hat, r_hat", run_columns));
   st.bind(1, test_id);
   while (st.step()) out.push_back(read_run(st));
   return out;
@@ -392,7 +400,7 @@ std::vector<ResultRecord> RunDatabase::results(std::int64_t test_id) {
   std::vector<ResultRecord> out;
   auto st =
       db_.prepare(fmt::format("SELECT {} FROM aero_results r JOIN aero_runs u ON u.id = r.run_id "
-                              "WHERE u.test_id = ?1 ORDER BY u.beta_deg, u.alpha_deg",
+                              "WHERE u.test_id = ?1 ORDER BY u.beta_deg, u.alpha_deg, u.p_hat, u.q_hat, u.r_hat",
                               result_columns("r.")));
   st.bind(1, test_id);
   while (st.step()) out.push_back(read_result(st));

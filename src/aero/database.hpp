@@ -6,7 +6,9 @@
 //                 properties, reference geometry, parts), grid (JSON), α and β lists (JSON, deg),
 //                 airspeed, density, kinematic viscosity, Reynolds number, reference angles (deg),
 //                 settings (JSON: flow run settings, averaging), the test folder, created_at.
-//   aero_runs     one row per (test, α, β): label, case folder, inflow vector (JSON, m/s, CFD axes),
+//   aero_runs     one row per (test, α, β, rates): label, case folder, inflow vector (JSON, m/s, CFD axes),
+//                 non-dimensional body rates p_hat, q_hat, r_hat (p b/2V, q c/2V, r b/2V; all 0 for a
+//                 static run; schema v3, older databases migrate with 0),
 //                 status pending|running|done|failed, reason of the last failure or interruption,
 //                 attempts, solver version, started_at, finished_at, wall_s.
 //   aero_results  one row per run: mean and standard error (column NAME_se) of CX, CY, CZ, Cl, Cm, Cn
@@ -68,7 +70,9 @@ struct RunRecord {
   std::string solver_version;
   std::string started_at, finished_at;
   double wall_s = 0;
-  std::string job;  // the back end's handle of the latest attempt ("slurm:123"), empty for local runs
+  std::string job;                   // the back end's handle of the latest attempt ("slurm:123"), empty for local runs
+  std::array<double, 3> rate_hat{};  // p̂, q̂, r̂ (non-dimensional body rates); all 0: a static run
+  bool is_rate_run() const { return rate_hat[0] != 0 || rate_hat[1] != 0 || rate_hat[2] != 0; }
 };
 
 // Mean coefficients of one run with their standard errors, in the order of coefficient_names().

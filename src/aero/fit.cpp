@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -151,6 +152,54 @@ PolynomialFit fit_polynomial(const std::string& name, const std::vector<FitSampl
   }
   if (loo_defined) fit.loo_rmse = std::sqrt(press / static_cast<double>(n));
   return fit;
+}
+
+RateSlope fit_rate_slope(const std::vector<RateSample>& samples) {
+  const std::size_t n = samples.size();
+  std::vector<double> xs;
+  for (const auto& s : samples)
+    if (std::none_of(xs.begin(), xs.end(), [&](double x) { return x == s.rate_hat; })) xs.push_back(s.rate_hat);
+  if (xs.size() < 2)
+    throw InputError(ErrorContext{.key = "rate runs",
+                                  .value = fmt::format("{} distinct rate(s)", xs.size()),
+                                  .expected = "at least two distinct rates (a rate run and the static run)"});
+  const bool weighted = std::all_of(samples.begin(), samples.end(), [](const RateSample& s) {
+    return std::isfinite(s.standard_error) && s.standard_error > 0;
+  });
+  double sw = 0, sx = 0, sy = 0;
+  for (const auto& s : samples) {
+    const double w = weighted ? 1 / (s.standard_error * s.standard_error) : 1.0;
+    sw += w;
+    sx += w * s.rate_hat;
+    sy += w * s.value;
+  }
+  const double xm = sx / sw, ym = sy / sw;
+  double sxx = 0, sxy = 0;
+  for (const auto& s : samples) {
+    const double w = weighted ? 1 / (s.standard_error * s.standard_error) : 1.0;
+    sxx += w * (s.rate_hat - xm) * (s.rate_hat - xm);
+    sxy += w * (s.rate_hat - xm) * (s.value - ym);
+  }
+  RateSlope r;
+  r.samples = n;
+  r.slope = sxy / sxx;
+  r.intercept = ym - r.slope * xm;
+  double chi2 = 0;
+  for (const auto& s : samples) {
+    const double w = weighted ? 1 / (s.standard_error * s.standard_error) : 1.0;
+    const double e = s.value - r.intercept - r.slope * s.rate_hat;
+    chi2 += w * e * e;
+  }
+  if (weighted) {
+    r.standard_error = 1 / std::sqrt(sxx);
+    if (n > 2) {
+      r.chi2_per_dof = chi2 / static_cast<double>(n - 2);
+      r.standard_error *= std::max(1.0, std::sqrt(r.chi2_per_dof));
+    }
+  } else if (n > 2) {
+    r.standard_error = std::sqrt(chi2 / static_cast<double>(n - 2) / sxx);
+  }
+  return r;
 }
 
 }  // namespace fast::aero

@@ -68,6 +68,31 @@ struct PolynomialFit {
 // positive and finite.
 PolynomialFit fit_polynomial(const std::string& name, const std::vector<FitSample>& samples, const FitOptions& options);
 
+// --- rate derivatives ------------------------------------------------------------------------------
+// The slope of one coefficient against one non-dimensional rate at one (α, β): the rate runs there
+// and the static run (rate 0). Straight line C = C0 + C_r r̂ by weighted least squares, weights
+// 1/σ² from the runs' averaging standard errors (averaging.hpp):
+//   slope = Σw(x − x̄)(y − ȳ) / Σw(x − x̄)²,  SE = 1/√(Σw(x − x̄)²)  (x̄, ȳ weighted means)
+// — the standard error propagated from the runs' own uncertainties; with more than two rates it is
+// multiplied by √(χ²/(n − 2)) when that is > 1 (the scatter about the line exceeds the averaging
+// errors: a non-linear response or underestimated errors). With two samples the line goes through
+// both: slope = Δy/Δx, SE = √(σ₁² + σ₂²)/|Δx|. When a standard error is missing (NaN, ≤ 0) the fit is
+// unweighted and the SE is the residual one (NaN with two samples).
+struct RateSample {
+  double rate_hat = 0;  // x: p̂, q̂ or r̂
+  double value = 0;     // y: the coefficient's mean
+  double standard_error = 0;
+};
+struct RateSlope {
+  double slope = std::numeric_limits<double>::quiet_NaN();
+  double standard_error = std::numeric_limits<double>::quiet_NaN();
+  double intercept = std::numeric_limits<double>::quiet_NaN();     // C at r̂ = 0
+  double chi2_per_dof = std::numeric_limits<double>::quiet_NaN();  // NaN with two samples or no weights
+  std::size_t samples = 0;
+};
+// InputError with fewer than two distinct rates.
+RateSlope fit_rate_slope(const std::vector<RateSample>& samples);
+
 // The (i, j) powers a fit of this order and symmetry uses for the given sample set.
 std::vector<std::pair<int, int>> fit_powers(const std::vector<FitSample>& samples, const FitOptions& options);
 

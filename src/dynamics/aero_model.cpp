@@ -345,6 +345,11 @@ AeroModel load_aero_model(const Config& cfg) {
 
   // rate derivatives: each one dimensional or non-dimensional, not both; absent ones are zero
   const Section rates = root.section("rates");
+  // the convention of the table, stated in the file: body axes, about the cg (the only one read)
+  rates.text("axes", {.def = std::string("body"), .choices = {"body"}});
+  rates.text("reference_point", {.def = std::string("cg"), .choices = {"cg"}});
+  m.rates_alpha_deg = rates.optional_real("alpha_deg", {.min = -360.0, .max = 360.0});
+  m.rates_source = rates.text("source", {.def = std::string("")});
   for (std::size_t i = 0; i < rate_count; ++i) {
     RateDerivative& d = m.rates[i];
     const bool dim = rates.has(rate_dimensional_keys[i]), nondim = rates.has(rate_nondimensional_keys[i]);

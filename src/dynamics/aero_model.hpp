@@ -97,6 +97,10 @@ struct AeroModel {
   double beta_min_rad = -0.5 * std::numbers::pi, beta_max_rad = 0.5 * std::numbers::pi;
 
   std::array<RateDerivative, rate_count> rates;
+  // What the [rates] table says about itself (docs/aero-model.md): body axes about the cg are the only
+  // convention read; the α they were taken at and their provenance are kept for reports.
+  std::optional<double> rates_alpha_deg;  // [rates] alpha_deg
+  std::string rates_source;               // [rates] source ("" when not said)
 
   // Extra slopes added by parameter studies (root loci): C += d_alpha (alpha - slope_center_alpha)
   // + d_beta beta, per rad. Zero for a model read from a file.

@@ -3,6 +3,7 @@
 // solver that behaves like fast-flow on a case folder written by the aero module.
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -132,6 +133,52 @@ inline std::filesystem::path write_fake_trim_solver(const std::filesystem::path&
        "g*mc[3] > f;\n"
        "    printf \"%d,%.17g,0.001\\n\", n, t > h } }'\n"
        "echo '{\"version\": \"fake-trim-flow 1.0\", \"cells\": 1}' > \"$out/summary.json\"\n";
+  f.close();
+  std::filesystem::permissions(path, std::filesystem::perms::owner_all | std::filesystem::perms::group_read |
+                                         std::filesystem::perms::group_exec);
+  return path;
+}
+
+// The same known model with rate derivatives: a run's non-dimensional rates (p̂, q̂, r̂) = "rate_hat" of
+// aero_run.json (0 when absent) add, in the order of the dynamics' [rates] keys
+// (CXq, CZq, Cmq, CYp, CYr, Clp, Clr, Cnp, Cnr):
+//   C_X += CXq q̂, C_Z += CZq q̂, C_m += Cmq q̂, C_Y += CYp p̂ + CYr r̂, C_l += Clp p̂ + Clr r̂,
+//   C_n += Cnp p̂ + Cnr r̂
+// (rolling and yawing moments q S b C, pitching q S c C), and a 20 Hz wobble of 0.1 % of q S on every
+// force and moment so that each run's averages carry a standard error.
+inline std::filesystem::path write_fake_rate_solver(const std::filesystem::path& dir, double cz0, double trim_alpha_deg,
+                                                    double cm_slope_per_deg, const std::array<double, 9>& d) {
+  std::filesystem::create_directories(dir);
+  const auto path = dir / "fake-rate-flow";
+  std::ofstream f(path);
+  f.precision(17);
+  f << "#!/bin/sh\n"
+       "out=\"$3\"\n"
+       "mkdir -p \"$out\"\n"
+       "J=$(tr -d ' \\n' < aero_run.json)\n"
+       "get() { echo \"$J\" | sed \"s/.*\\\"$1\\\":\\([^,}]*\\).*/\\1/\"; }\n"
+       "R=$(echo \"$J\" | sed "
+       "'s/.*\"body_to_cfd\":\\[\\[\\([^]]*\\)\\],\\[\\([^]]*\\)\\],\\[\\([^]]*\\)\\]\\].*/\\1,\\2,\\3/')\n"
+       "H=0,0,0\n"
+       "case \"$J\" in *rate_hat*) H=$(echo \"$J\" | sed 's/.*\"rate_hat\":\\[\\([^]]*\\)\\].*/\\1/');; esac\n"
+       "awk -v out=\"$out\" -v R=\"$R\" -v H=\"$H\" -v a=\"$(get alpha_deg)\" -v V=\"$(get airspeed_m_s)\" "
+       "-v rho=\"$(get density_kg_m3)\" -v S=\"$(get area_m2)\" -v c=\"$(get length_m)\" -v b=\"$(get span_m)\" -v cz0="
+    << cz0 << " -v a0=" << trim_alpha_deg << " -v k=" << cm_slope_per_deg << " -v D=\"";
+  for (std::size_t i = 0; i < 9; ++i) f << (i ? "," : "") << d[i];
+  f << "\" 'BEGIN { split(R, r, \",\"); split(H, h, \",\"); split(D, d, \",\"); q=0.5*rho*V*V;\n"
+       "  p=h[1]; qh=h[2]; rr=h[3];\n"
+       "  C[1]=d[1]*qh; C[2]=d[4]*p+d[5]*rr; C[3]=-cz0+d[2]*qh;\n"
+       "  C[4]=d[6]*p+d[7]*rr; C[5]=-k*(a-a0)+d[3]*qh; C[6]=d[8]*p+d[9]*rr;\n"
+       "  fb[1]=C[1]*q*S; fb[2]=C[2]*q*S; fb[3]=C[3]*q*S; mb[1]=C[4]*q*S*b; mb[2]=C[5]*q*S*c; mb[3]=C[6]*q*S*b;\n"
+       "  for (i=1; i<=3; i++) { fc[i]=0; mc[i]=0; for (j=1; j<=3; j++) { fc[i]+=r[3*(i-1)+j]*fb[j]; "
+       "mc[i]+=r[3*(i-1)+j]*mb[j] } }\n"
+       "  f=out \"/forces.csv\"; hh=out \"/history.csv\";\n"
+       "  print \"t,total_Fx,total_Fy,total_Fz,total_Mx,total_My,total_Mz\" > f; print \"step,t,dt\" > hh;\n"
+       "  for (n=0; n<=1000; n++) { t=n*0.001; g=1+0.5*exp(-t/0.05); w=0.001*q*S*sin(2*3.14159265358979*20*t);\n"
+       "    printf \"%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\\n\", t, g*fc[1]+w, g*fc[2]+w, g*fc[3]+w, g*mc[1]+w, "
+       "g*mc[2]+w, g*mc[3]+w > f;\n"
+       "    printf \"%d,%.17g,0.001\\n\", n, t > hh } }'\n"
+       "echo '{\"version\": \"fake-rate-flow 1.0\", \"cells\": 1}' > \"$out/summary.json\"\n";
   f.close();
   std::filesystem::permissions(path, std::filesystem::perms::owner_all | std::filesystem::perms::group_read |
                                          std::filesystem::perms::group_exec);

@@ -119,3 +119,51 @@ TEST(Fit, SymmetryAndUndeterminedPowers) {
   EXPECT_THROW(fit_polynomial("CX", three, {.order = 2}), fast::InputError);
   EXPECT_THROW(fit_polynomial("CX", three, {.order = 1, .weighted = true}), fast::InputError);
 }
+
+// Rate slopes: a known line C = C0 + C_q q̂ sampled with Gaussian noise of known σ at q̂ = −0.05, 0,
+// 0.05 (three runs) and, separately, at 0 and 0.05 (two). Over many draws the slopes scatter about
+// C_q by the standard error fit_rate_slope gives (propagated from σ; √(σ₀² + σ₁²)/Δx for two), and
+// about 68 % of them lie within one standard error of C_q.
+TEST(Fit, RateSlopeStandardErrorMatchesTheScatter) {
+  const double c0 = -0.05, cq = -0.8, sigma = 0.004;
+  std::mt19937 rng(17);
+  std::normal_distribution<double> noise(0, sigma);
+  for (const std::vector<double>& xs : {std::vector<double>{-0.05, 0, 0.05}, std::vector<double>{0, 0.05}}) {
+    const int trials = 4000;
+    double sum = 0, sum2 = 0, se = 0;
+    int within = 0;
+    for (int t = 0; t < trials; ++t) {
+      std::vector<RateSample> s;
+      for (double x : xs) s.push_back({x, c0 + cq * x + noise(rng), sigma});
+      const RateSlope r = fit_rate_slope(s);
+      sum += r.slope;
+      sum2 += r.slope * r.slope;
+      se = r.standard_error;
+      within += std::abs(r.slope - cq) <= r.standard_error;
+    }
+    const double mean = sum / trials, sd = std::sqrt(sum2 / trials - mean * mean);
+    EXPECT_NEAR(mean, cq, 4 * sd / std::sqrt(trials)) << xs.size();
+    // the three-point SE can grow by √(χ²/(n−2)); the two-point one is exactly the propagated value
+    if (xs.size() == 2) {
+      EXPECT_NEAR(se, std::sqrt(2.0) * sigma / 0.05, 1e-12);
+      EXPECT_NEAR(sd, se, 0.05 * se);
+    } else {
+      EXPECT_NEAR(sd, sigma / std::sqrt(2 * 0.05 * 0.05), 0.05 * sd);
+    }
+    EXPECT_NEAR(static_cast<double>(within) / trials, 0.68, xs.size() == 2 ? 0.03 : 0.08) << xs.size();
+  }
+}
+
+TEST(Fit, RateSlopeExactLineAndErrors) {
+  // exact data: slope and intercept to rounding; unweighted (no standard errors) with three points
+  const RateSlope r = fit_rate_slope({{-0.1, 0.3 + 0.04, 0}, {0, 0.3, 0}, {0.1, 0.3 - 0.04, 0}});
+  EXPECT_NEAR(r.slope, -0.4, 1e-12);
+  EXPECT_NEAR(r.intercept, 0.3, 1e-12);
+  EXPECT_NEAR(r.standard_error, 0, 1e-12);
+  EXPECT_EQ(r.samples, 3u);
+  // a scatter larger than the averaging errors inflates the SE by √(χ²/(n − 2))
+  const RateSlope s = fit_rate_slope({{-0.1, 0.0, 0.001}, {0, 0.01, 0.001}, {0.1, 0.0, 0.001}});
+  EXPECT_GT(s.chi2_per_dof, 1);
+  EXPECT_NEAR(s.standard_error, 0.001 / std::sqrt(0.02) * std::sqrt(s.chi2_per_dof), 1e-12);
+  EXPECT_THROW(fit_rate_slope({{0.05, 1, 0.1}, {0.05, 1.1, 0.1}}), fast::InputError);  // one distinct rate
+}

@@ -45,3 +45,48 @@ TEST(TestMatrix, CartesianProductAndLabels) {
   EXPECT_EQ(run_label({-5, -2.5}), "a-005.0_b-002.5");
   EXPECT_NE(run_label({60.001, 0}), run_label({60.0, 0}));
 }
+
+TEST(TestMatrix, RateListsAndRateRuns) {
+  auto v = parse_rate_list("q=-0.05,0.05; p=-0.1:0.1:0.1", "--rates");
+  ASSERT_EQ(v.size(), 4u);  // p = 0 is the static run: dropped
+  EXPECT_EQ(v[0].axis, 1);
+  EXPECT_DOUBLE_EQ(v[0].value, -0.05);
+  EXPECT_EQ(v[2].axis, 0);
+  EXPECT_DOUBLE_EQ(v[3].value, 0.1);
+  // rad/s → non-dimensional: q̂ = q c / 2V, p̂ = p b / 2V
+  auto h = rate_values_to_hat(parse_rate_list("q=1;p=2", "--rates-rad-s", true), 50, 1.8, 0.7, "--rates-rad-s");
+  EXPECT_DOUBLE_EQ(h[0].value, 1 * 1.8 / 100);
+  EXPECT_DOUBLE_EQ(h[1].value, 2 * 0.7 / 100);
+
+  auto m = parse_test_matrix("80:100:10", "-5,0,5");
+  add_rate_runs(m, v, {90});
+  ASSERT_EQ(m.points.size(), 9u + 4u);
+  for (std::size_t k = 9; k < m.points.size(); ++k) {
+    EXPECT_DOUBLE_EQ(m.points[k].alpha_deg, 90);
+    EXPECT_DOUBLE_EQ(m.points[k].beta_deg, 0);  // the β nearest 0
+    EXPECT_TRUE(m.points[k].is_rate_run());
+  }
+  EXPECT_EQ(run_label(m.points[9]), "a+090.0_b+000.0_q-0.050");
+  EXPECT_EQ(run_label(m.points[11]), "a+090.0_b+000.0_p-0.100");
+  EXPECT_EQ(run_label(RunPoint{90, 0, {0, 0, 0.0175}}), "a+090.0_b+000.0_r+0.017500");
+  // Default: every α of the matrix.
+  auto all = parse_test_matrix("80:100:10", "0");
+  add_rate_runs(all, v, {});
+  EXPECT_EQ(all.points.size(), 3u + 3u * 4u);
+}
+
+TEST(TestMatrix, BadRateListsNameTheOption) {
+  for (const char* bad : {"", "q", "q=", "w=0.1", "q=0.1;q=0.2", "q=0", "q=1.5", "q=0.1,x", "p=0.1:0.2"}) {
+    try {
+      parse_rate_list(bad, "--rates");
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const fast::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("--rates"), std::string::npos) << e.what();
+    }
+  }
+  // Large rad/s values pass the parser and are refused once made non-dimensional.
+  EXPECT_NO_THROW(parse_rate_list("q=50", "--rates-rad-s", true));
+  EXPECT_THROW(rate_values_to_hat({{1, 50.0}}, 10, 1.8, 0.7, "--rates-rad-s"), fast::InputError);
+  auto m = parse_test_matrix("80:100:10", "0");
+  EXPECT_THROW(add_rate_runs(m, {{1, 0.05}}, {85}), fast::InputError);  // 85° is not a static run
+}

@@ -208,6 +208,13 @@ void setup(CLI::App& root) {
     c->add_option("--alpha", spec->alpha, "Angles of attack, deg: list \"-5,0,5\" or range \"60:120:10\"")
         ->capture_default_str();
     c->add_option("--beta", spec->beta, "Sideslip angles, deg: list or range")->capture_default_str();
+    c->add_option("--rates", spec->rates,
+                  "Rate runs, non-dimensional body rates p^=pb/2V, q^=qc/2V, r^=rb/2V: \"q=-0.05,0.05;p=-0.05,0.05\" "
+                  "(one run per value, at every --rate-alpha and the beta nearest 0)");
+    c->add_option("--rates-rad-s", spec->rates_rad_s,
+                  "Rate runs with the body rates in rad/s, same syntax: \"q=-0.5,0.5\" (converted with c, b and V)");
+    c->add_option("--rate-alpha", spec->rate_alpha,
+                  "Angles of attack of the rate runs, deg, each one of --alpha (default: every --alpha)");
     c->add_option("--speed", spec->airspeed_m_s, "Airspeed, m/s")->capture_default_str();
     c->add_option("--re", *re, "Reynolds number V c / nu (c = reference length); sets the viscosity");
     c->add_option("--nu", *nu, "Kinematic viscosity, m2/s (default 1.5e-5 unless --re)");
@@ -435,6 +442,19 @@ void setup(CLI::App& root) {
           std::printf(" [%d,%d] %s+-%s", t.alpha_power, t.beta_power, fmt_value(t.coefficient).c_str(),
                       fmt_value(t.standard_error, 2).c_str());
         std::printf("\n");
+      }
+      if (!f.rates.empty()) {
+        const auto trim = f.trim_alpha_deg();
+        std::printf("rate derivatives (body axes, about the cg; per p^=pb/2V, q^=qc/2V, r^=rb/2V; beta %g deg):\n",
+                    f.rate_beta_deg);
+        for (const auto& r : f.rates) {
+          std::printf("  %-4s", r.key.c_str());
+          for (std::size_t k = 0; k < r.alpha_deg.size(); ++k)
+            std::printf(" alpha %s: %s+-%s", fmt_value(r.alpha_deg[k]).c_str(), fmt_value(r.at_alpha[k].slope).c_str(),
+                        fmt_value(r.at_alpha[k].standard_error, 2).c_str());
+          if (trim) std::printf("; at trim %s: %s", fmt_value(*trim).c_str(), fmt_value(r.at(*trim).slope).c_str());
+          std::printf("\n");
+        }
       }
       if (!out->empty()) {
         ModelExportOptions mo;
