@@ -17,4 +17,18 @@ DynamicsAnalysis analyze_model(const AeroModel& model, std::optional<double> alp
   return a;
 }
 
+AeroModel with_paper_rate_estimate(const AeroModel& model) {
+  AeroModel m = model;
+  for (auto& d : m.rates) d = {};
+  m.rates_alpha_deg.reset();
+  m.rates_source = "paper-style estimate: Xq = Zq = 0, Mq = 0 (nominal), no lateral rate derivatives";
+  return m;
+}
+
+bool has_rate_derivatives(const AeroModel& model) {
+  for (const auto& d : model.rates)
+    if (d.given && d.value != 0) return true;
+  return false;
+}
+
 }  // namespace fast::dynamics

@@ -28,4 +28,11 @@ struct DynamicsAnalysis {
 // InputError (with the C_m values seen) when the model has no trim in its range.
 DynamicsAnalysis analyze_model(const AeroModel& model, std::optional<double> alpha0_rad = std::nullopt);
 
+// The model with the paper-style rate estimate instead of its [rates] (paper sec. VI.D: X_q ≈ Z_q ≈ 0,
+// M_q = 0 nominal, to be adjusted; no lateral rate derivatives): every rate derivative zero, what an
+// aero model of static CFD runs carries.
+AeroModel with_paper_rate_estimate(const AeroModel& model);
+// True when the model gives any rate derivative.
+bool has_rate_derivatives(const AeroModel& model);
+
 }  // namespace fast::dynamics

@@ -92,6 +92,30 @@ std::string format_modes(const ModalAnalysis& m, UnitSystem u, const std::string
   return o;
 }
 
+std::string format_rate_comparison(const DynamicsAnalysis& w, const DynamicsAnalysis& p) {
+  std::string o = fmt::format("Modes with the rate derivatives of [rates]{} next to the paper-style estimate\n",
+                              w.model.rates_source.empty() ? "" : " (" + w.model.rates_source + ")");
+  o += "(X_q = Z_q = 0, M_q = 0 nominal, no lateral rate derivatives; paper sec. VI.D), same trim\n";
+  o += fmt::format("  {:<28} {:>24} {:>8}   {:<28} {:>24} {:>8}\n", "mode ([rates])", "eigenvalue, 1/s", "zeta",
+                   "mode (paper-style)", "eigenvalue, 1/s", "zeta");
+  const std::pair<const ModalAnalysis*, const ModalAnalysis*> blocks[] = {{&w.longitudinal, &p.longitudinal},
+                                                                          {&w.lateral, &p.lateral}};
+  for (const auto& [pa, pb] : blocks) {
+    const ModalAnalysis &a = *pa, &b = *pb;
+    for (std::size_t i = 0; i < std::max(a.modes.size(), b.modes.size()); ++i) {
+      auto cell = [](const ModalAnalysis& m, std::size_t k) {
+        if (k >= m.modes.size()) return fmt::format("{:<28} {:>24} {:>8}", "", "", "");
+        const Mode& md = m.modes[k];
+        return fmt::format("{:<28} {:>24} {}", md.name,
+                           md.oscillatory ? eig(md.eigenvalue) + ", conj." : eig(md.eigenvalue),
+                           opt(md.zeta, "{:8.4f}"));
+      };
+      o += fmt::format("  {}   {}\n", cell(a, i), cell(b, i));
+    }
+  }
+  return o + "\n";
+}
+
 std::string format_report(const DynamicsAnalysis& a, UnitSystem u) {
   const AeroModel& m = a.model;
   const bool us = u == UnitSystem::us;

@@ -27,6 +27,9 @@ std::string format_report(const DynamicsAnalysis& a, UnitSystem units);
 // units_known false: the states' units are whatever the matrix was given in (not printed).
 std::string format_modes(const ModalAnalysis& m, UnitSystem units, const std::string& title, bool units_known = true);
 std::string format_root_locus(const RootLocus& locus);
+// The modes of `with_rates` (the model's [rates]) next to those of `paper` (the same trim with the
+// paper-style estimate, with_paper_rate_estimate): eigenvalue and ζ of each, one line per mode.
+std::string format_rate_comparison(const DynamicsAnalysis& with_rates, const DynamicsAnalysis& paper);
 
 nlohmann::json modes_json(const ModalAnalysis& m);
 nlohmann::json analysis_json(const DynamicsAnalysis& a);

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -56,7 +57,7 @@ void coefficient_panel(plot::Panel& p, const std::string& name, const aero::Test
   std::map<double, std::vector<std::pair<double, std::pair<double, double>>>> by_beta;  // β → (α, (mean, se))
   for (const auto& r : res.runs) {
     auto it = res.results.find(r.id);
-    if (it == res.results.end()) continue;
+    if (it == res.results.end() || r.is_rate_run()) continue;  // static coefficients only
     by_beta[r.beta_deg].push_back({r.alpha_deg, {it->second.mean[k], it->second.standard_error[k]}});
   }
   int color = color0;
@@ -344,8 +345,44 @@ TestReport write_test_report(const fs::path& database, const std::string& test, 
             "two thick are under-resolved by the stair-step surface, and their drag with them; the Reynolds number "
             "of the test and the averaging window are the others.";
       page.paragraph(plaus);
-      page.table(kModeHeader, mode_rows(a.longitudinal), "Longitudinal modes (states u, w, q, θ; body axes)");
-      page.table(kModeHeader, mode_rows(a.lateral), "Lateral-directional modes (states v, p, r, φ)");
+      const bool cfd_rates = fits && !fits->rates.empty();
+      const std::string with = cfd_rates ? ", CFD rate derivatives" : "";
+      page.table(kModeHeader, mode_rows(a.longitudinal),
+                 "Longitudinal modes (states u, w, q, θ; body axes" + with + ")");
+      page.table(kModeHeader, mode_rows(a.lateral), "Lateral-directional modes (states v, p, r, φ" + with + ")");
+      if (cfd_rates) {
+        // The rate derivatives of the rate runs, and the modes without them: the paper's estimate
+        // (sec. VI.D: X_q ≈ Z_q ≈ 0, M_q = 0 nominal; no lateral rate derivatives), which is what a
+        // test without rate runs exports.
+        std::vector<std::vector<std::string>> rows;
+        const double at = model.rates_alpha_deg.value_or(fits->alpha_center_deg);
+        for (const auto& r : fits->rates) {
+          const aero::RateSlope v = r.at(at);
+          std::string by_alpha;
+          for (std::size_t k = 0; k < r.alpha_deg.size(); ++k)
+            by_alpha += fmt::format("{}{}°: {} ± {}", k ? "; " : "", num(r.alpha_deg[k]), num(r.at_alpha[k].slope),
+                                    num(r.at_alpha[k].standard_error, 2));
+          const auto idx = static_cast<dynamics::RateIndex>(
+              std::find(dynamics::rate_nondimensional_keys.begin(), dynamics::rate_nondimensional_keys.end(), r.key) -
+              dynamics::rate_nondimensional_keys.begin());
+          rows.push_back({r.key, num(v.slope) + " ± " + num(v.standard_error, 2),
+                          num(model.dimensional_rate(idx, a.trim.airspeed_m_s, a.trim.density_kg_m3)),
+                          dynamics::rate_dimensional_keys[static_cast<std::size_t>(idx)], by_alpha});
+        }
+        page.table({"derivative", fmt::format("at α = {}°", num(at)), "dimensional at the trim", "unit key",
+                    "by α of the rate runs (± 1 SE)"},
+                   rows,
+                   fmt::format("Rate derivatives from the rotating-frame runs (body axes, about the cg, per "
+                               "p̂ = pb/2V, q̂ = qc/2V, r̂ = rb/2V; β = {}°)",
+                               num(fits->rate_beta_deg)));
+        dynamics::DynamicsAnalysis pa =
+            dynamics::analyze_model(dynamics::with_paper_rate_estimate(model), a.trim.alpha_rad);
+        page.table(kModeHeader, mode_rows(pa.longitudinal),
+                   "Longitudinal modes with the paper-style estimate instead (X_q = Z_q = 0, M_q = 0 nominal)");
+        page.table(kModeHeader, mode_rows(pa.lateral),
+                   "Lateral-directional modes with the paper-style estimate instead (no rate derivatives)");
+        out.paper_analysis = std::move(pa);
+      }
       page.html("<details><summary>Full dynamics output (derivatives, matrices, eigenvectors)</summary><pre>" +
                 escape(dynamics::format_report(a, dynamics::UnitSystem::si)) + "</pre></details>");
       // Root locus.

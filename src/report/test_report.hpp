@@ -6,7 +6,9 @@
 //   a picture of the equipped manikin (three views, body axes)
 //   coefficients against α: CFD means with ±1 standard-error bars, and the fitted polynomials
 //   fit statistics; the exported aero model (`aero.toml`, read back by the dynamics module)
-//   trim (every C_m = 0 root), terminal velocity at sea level and 3,000 m, modes, a root locus in M_q
+//   trim (every C_m = 0 root), terminal velocity at sea level and 3,000 m, modes, a root locus in M_q;
+//   with rate runs: their rate derivatives, and the modes with them next to the modes with the
+//   paper-style estimate (X_q = Z_q = 0, M_q = 0, what a static test exports)
 //   force and moment histories of every run
 //
 //   auto r = fast::report::write_test_report("fast.db", "box", {.out_dir = "box-report"});
@@ -57,9 +59,12 @@ struct TestReport {
   std::filesystem::path html;                          // the page
   std::filesystem::path aero_model;                    // exported aero model (empty when no run was complete)
   std::optional<dynamics::DynamicsAnalysis> analysis;  // at sea level (none without a trim)
-  std::vector<TerminalVelocity> terminal;              // sea level and 3,000 m (when a trim exists)
-  std::vector<std::string> notes;                      // caveats written in the report (no trim, pending runs, ...)
-  std::optional<GridResolution> resolution;            // when runs are complete
+  // The same trim with the paper-style rate derivatives (X_q = Z_q = 0, M_q = 0, no lateral ones)
+  // instead of the CFD ones; only for a test with rate runs, whose modes are then shown side by side.
+  std::optional<dynamics::DynamicsAnalysis> paper_analysis;
+  std::vector<TerminalVelocity> terminal;    // sea level and 3,000 m (when a trim exists)
+  std::vector<std::string> notes;            // caveats written in the report (no trim, pending runs, ...)
+  std::optional<GridResolution> resolution;  // when runs are complete
 };
 
 // Published belly-to-earth fall rate at low altitude (≈ 120 mph; docs/references.md) used for the

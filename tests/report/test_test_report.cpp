@@ -122,3 +122,47 @@ TEST(TestReport, ComparisonOfTwoTestsOnSharedAxes) {
   EXPECT_NE(html.find("<svg"), std::string::npos);
   EXPECT_THROW(report::write_comparison_report(w.db, {"first", "unknown"}, {.out_dir = w.dir / "cmp2"}), InputError);
 }
+
+// A test with pitch-rate runs (fake model: C_mq = −0.8, C_Zq = −0.5, the others 0): the report shows the
+// CFD rate derivatives and the modes with them next to the paper-style estimate (all rates 0). The
+// CFD pitch damping enters the M_q entry of the longitudinal matrix, M_q = ρ V0 S c² C_mq / (4 I_yy),
+// which the paper-style matrix has 0, and it damps the pitch oscillation.
+TEST(TestReport, RateRunsShowCfdDampingNextToThePaperEstimate) {
+  auto w = workspace("report-rates");
+  const std::array<double, 9> d = {0, -0.5, -0.8, 0, 0, 0, 0, 0, 0};
+  w.solver = aero_test::write_fake_rate_solver(w.dir / "bin", 1.0, 110.0, 0.01, d);
+  aero::TestSpec s;
+  s.name = "rates";
+  s.manikin = w.config.string();
+  s.alpha = "90:130:10";
+  s.airspeed_m_s = 40;
+  s.reynolds = 1e5;
+  s.rates = "q=-0.05,0.05";
+  s.rate_alpha = "100,110,120";
+  aero::create_test(w.db, s);
+  aero::RunOptions o;
+  o.jobs = 2;
+  o.solver.program = w.solver;
+  o.runner.poll_s = 0.02;
+  ASSERT_EQ(aero::run_test(w.db, "rates", o).summary.failed, 0);
+  const auto rep = report::write_test_report(w.db, "rates", {.out_dir = w.dir / "out"});
+  ASSERT_TRUE(rep.analysis.has_value()) << (rep.notes.empty() ? "" : rep.notes.front());
+  ASSERT_TRUE(rep.paper_analysis.has_value());
+  const auto& a = *rep.analysis;
+  const double V = a.trim.airspeed_m_s, rho = a.trim.density_kg_m3, c = 1.8, Iyy = a.model.inertia_kg_m2(1, 1);
+  EXPECT_NEAR(a.linear.longitudinal.A(2, 2), rho * V * kArea * c * c * -0.8 / (4 * Iyy), 1e-3 * 0.8);
+  EXPECT_DOUBLE_EQ(rep.paper_analysis->linear.longitudinal.A(2, 2), 0.0);
+  EXPECT_NEAR(units::rad_to_deg(rep.paper_analysis->trim.alpha_rad), units::rad_to_deg(a.trim.alpha_rad), 1e-9);
+  // the least damped longitudinal mode: more damped with C_mq < 0
+  auto max_re = [](const dynamics::ModalAnalysis& m) {
+    double r = -1e300;
+    for (const auto& md : m.modes) r = std::max(r, md.eigenvalue.real());
+    return r;
+  };
+  EXPECT_LT(max_re(a.longitudinal), max_re(rep.paper_analysis->longitudinal));
+  std::ifstream in(rep.html);
+  const std::string html{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  EXPECT_NE(html.find("paper-style estimate"), std::string::npos);
+  EXPECT_NE(html.find("Rate derivatives from the rotating-frame runs"), std::string::npos);
+  EXPECT_NE(html.find("Cmq"), std::string::npos);
+}

@@ -105,10 +105,19 @@ void run_model(const DynamicsArgs& a) {
   const UnitSystem units = unit_system(cli::global_options().units);
   const AeroModel model = load_aero_model(Config::from_file(a.model, a.sets));
   const DynamicsAnalysis r = analyze_model(model, alpha0(a.alpha0_deg));
-  if (a.json)
-    std::printf("%s\n", analysis_json(r).dump(2).c_str());
-  else
+  // a model with rate derivatives (e.g. from CFD rate runs): its modes next to the paper-style estimate's
+  std::optional<DynamicsAnalysis> paper;
+  if (has_rate_derivatives(model)) paper = analyze_model(with_paper_rate_estimate(model), r.trim.alpha_rad);
+  if (a.json) {
+    nlohmann::json j = analysis_json(r);
+    if (paper)
+      j["paper_rate_estimate"] = {{"longitudinal", modes_json(paper->longitudinal)},
+                                  {"lateral", modes_json(paper->lateral)}};
+    std::printf("%s\n", j.dump(2).c_str());
+  } else {
     std::printf("%s", format_report(r, units).c_str());
+    if (paper) std::printf("%s", format_rate_comparison(r, *paper).c_str());
+  }
 }
 
 void run_locus(const LocusArgs& a) {
