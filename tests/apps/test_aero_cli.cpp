@@ -142,6 +142,16 @@ TEST(AeroCli, BadInputExitsTwoWithOneLineAndWritesNothing) {
   EXPECT_FALSE(fs::exists(dir / "aero" / "wide"));
   expect_input_error(dir, "--db fast.db aero test create x --manikin box.toml --alpha 90:80:10", "alpha");
   expect_input_error(dir, "--db fast.db aero test create x --manikin box.toml --grid huge", "huge");
+  // rate runs: bad syntax, a rate alpha that is not a static run (one line naming the option)
+  expect_input_error(dir, "--db fast.db aero test create x --manikin box.toml --alpha 90 --rates q:0.05", "--rates");
+  expect_input_error(dir, "--db fast.db aero test create x --manikin box.toml --alpha 90 --rates \"q=0.05;s=0.1\"",
+                     "'s' is not an axis");
+  expect_input_error(dir, "--db fast.db aero test create x --manikin box.toml --alpha 90 --rates-rad-s q=1e3",
+                     "--rates-rad-s");
+  expect_input_error(dir,
+                     "--db fast.db aero test create x --manikin box.toml --alpha 80,90 --rates q=0.05 --rate-alpha 85",
+                     "--rate-alpha");
+  EXPECT_FALSE(fs::exists(dir / "aero" / "x"));
   expect_input_error(dir, "--db fast.db aero test show nosuch", "nosuch");
   expect_input_error(dir, "--db fast.db aero fit nosuch -o a.toml", "nosuch");
   expect_input_error(dir, "--db fast.db report nosuch", "nosuch");

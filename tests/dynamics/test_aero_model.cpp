@@ -185,6 +185,22 @@ TEST(AeroModel, BadInputsAreOneLineInputErrors) {
   EXPECT_NE(load_error(m, {"condition.altitude_m=90000"}).find("altitude_m"), std::string::npos);
   // the message names the file and line where it can
   EXPECT_NE(load_error(m, {"reference.area_m2=0"}).find("area_m2"), std::string::npos);
+  // [rates] states its convention: body axes about the cg are the only one read
+  EXPECT_NE(load_error(m, {"rates.axes=\"wind\""}).find("rates.axes"), std::string::npos);
+  EXPECT_NE(load_error(m, {"rates.reference_point=\"nose\""}).find("reference_point"), std::string::npos);
+}
+
+// The convention keys of [rates] written by fast aero fit for CFD rate derivatives.
+TEST(AeroModel, RatesConventionKeysAreKept) {
+  fast::Config cfg = fast::Config::from_string(fixtures::issue_model, "m.toml",
+                                               {"rates.axes=\"body\"", "rates.reference_point=\"cg\"",
+                                                "rates.alpha_deg=105.5", "rates.source=\"rotating-frame CFD runs\""});
+  const AeroModel a = load_aero_model(cfg);
+  ASSERT_TRUE(a.rates_alpha_deg.has_value());
+  EXPECT_DOUBLE_EQ(*a.rates_alpha_deg, 105.5);
+  EXPECT_EQ(a.rates_source, "rotating-frame CFD runs");
+  const AeroModel b = load_aero_model(fast::Config::from_string(fixtures::issue_model, "m.toml"));
+  EXPECT_FALSE(b.rates_alpha_deg.has_value());
 }
 
 TEST(AeroModel, ParametersForStudies) {
