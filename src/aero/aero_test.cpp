@@ -882,6 +882,18 @@ nlohmann::json test_json(const std::filesystem::path& database, const std::strin
     j["runs"].push_back(rj);
   }
   j["status_counts"] = counts;
+  // rate derivatives of the complete rate runs (computed from the stored results, not stored)
+  j["rate_derivatives"] = nlohmann::json::array();
+  for (const auto& d : fit_rate_derivatives(res)) {
+    nlohmann::json by = nlohmann::json::array();
+    for (std::size_t k = 0; k < d.alpha_deg.size(); ++k)
+      by.push_back({{"alpha_deg", d.alpha_deg[k]},
+                    {"value", nullable(d.at_alpha[k].slope)},
+                    {"standard_error", nullable(d.at_alpha[k].standard_error)},
+                    {"runs", d.at_alpha[k].samples}});
+    j["rate_derivatives"].push_back(
+        {{"key", d.key}, {"coefficient", d.coefficient}, {"rate", std::string(1, "pqr"[d.axis])}, {"by_alpha", by}});
+  }
   j["fits"] = nlohmann::json::array();
   for (const auto& f : db.fits(t.id))
     j["fits"].push_back({{"coefficient", f.coefficient},

@@ -185,6 +185,14 @@ TEST(RateRuns, FitBackTheKnownDerivativesAndExportThem) {
       EXPECT_NEAR(s.slope, kTrue[k], 3 * s.standard_error + 1e-9) << d->key;
     }
   }
+  // show --json lists them too, from the stored results
+  const auto j = test_json(r.w.db, "rates");
+  ASSERT_EQ(j["rate_derivatives"].size(), 9u);
+  for (const auto& d : j["rate_derivatives"])
+    if (d["key"] == "Cmq") {
+      EXPECT_EQ(d["rate"], "q");
+      EXPECT_NEAR(d["by_alpha"][0]["value"].get<double>(), -0.8, 0.01);
+    }
   // Trim of the fitted C_m: 95° (C_m linear, exactly representable by the quadratic fit), to the
   // averages' bias: the wobble's mean over the averaging window is not quite 0 (≈ 1e-5 in C_m).
   ASSERT_TRUE(f.trim_alpha_deg().has_value());

@@ -158,7 +158,7 @@ void print_show(const nlohmann::json& j) {
               fmt_value(j["alpha_ref_deg"]).c_str(), fmt_value(j["beta_ref_deg"]).c_str(),
               fmt_value(g["body_length_m"]).c_str(), g["estimated_cells"].get<long long>(),
               j["folder"].get<std::string>().c_str());
-  std::printf("  %-17s %7s %7s %-8s %9s %9s %9s %9s %9s %9s\n", "run", "alpha", "beta", "status", "CX", "CZ", "Cm",
+  std::printf("  %-24s %7s %7s %-8s %9s %9s %9s %9s %9s %9s\n", "run", "alpha", "beta", "status", "CX", "CZ", "Cm",
               "CL", "CD", "+-CD");
   for (const auto& r : j["runs"]) {
     std::string cx = "-", cz = "-", cm = "-", cl = "-", cd = "-", se = "-";
@@ -174,7 +174,7 @@ void print_show(const nlohmann::json& j) {
       cd = v("CD");
       se = c["CD"]["standard_error"].is_null() ? "-" : fmt_value(c["CD"]["standard_error"].get<double>(), 2);
     }
-    std::printf("  %-17s %7.2f %7.2f %-8s %9s %9s %9s %9s %9s %9s\n", r["label"].get<std::string>().c_str(),
+    std::printf("  %-24s %7.2f %7.2f %-8s %9s %9s %9s %9s %9s %9s\n", r["label"].get<std::string>().c_str(),
                 r["alpha_deg"].get<double>(), r["beta_deg"].get<double>(), r["status"].get<std::string>().c_str(),
                 cx.c_str(), cz.c_str(), cm.c_str(), cl.c_str(), cd.c_str(), se.c_str());
     if (!r["reason"].get<std::string>().empty()) std::printf("      %s\n", r["reason"].get<std::string>().c_str());
