@@ -192,6 +192,12 @@ AeroTest create_test(const std::filesystem::path& database, const TestSpec& spec
     if (!spec.rates_rad_s.empty()) {
       const auto hat = rate_values_to_hat(parse_rate_list(spec.rates_rad_s, "--rates-rad-s", true), spec.airspeed_m_s,
                                           c.reference.length_m, c.reference.span_m, "--rates-rad-s");
+      for (const auto& h : hat)
+        if (std::any_of(rates.begin(), rates.end(), [&](const RateValue& r) { return r.axis == h.axis; }))
+          throw InputError(ErrorContext{.key = "--rates-rad-s",
+                                        .value = spec.rates_rad_s,
+                                        .expected = "axes that --rates does not give as well",
+                                        .detail = fmt::format("axis {} is in both", "pqr"[h.axis])});
       rates.insert(rates.end(), hat.begin(), hat.end());
     }
     if (!spec.rate_alpha.empty() && rates.empty())

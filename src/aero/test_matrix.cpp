@@ -155,16 +155,21 @@ std::vector<RateValue> rate_values_to_hat(const std::vector<RateValue>& rad_s, d
 void add_rate_runs(TestMatrix& m, const std::vector<RateValue>& rates, const std::vector<double>& rate_alpha_deg) {
   if (rates.empty()) return;
   std::vector<double> alphas = rate_alpha_deg.empty() ? m.alpha_deg : rate_alpha_deg;
-  for (double a : alphas)
-    if (std::none_of(m.alpha_deg.begin(), m.alpha_deg.end(), [&](double x) { return std::abs(x - a) < 1e-9; })) {
-      std::string list;
-      for (double x : m.alpha_deg) list += (list.empty() ? "" : ", ") + fmt::format("{}", x);
-      throw InputError(
-          ErrorContext{.key = "--rate-alpha",
-                       .value = fmt::format("{}", a),
-                       .expected = "one of the test's angles of attack (--alpha): " + list,
-                       .detail = "a rate derivative is the slope against the static run at the same alpha"});
+  for (double& a : alphas) {
+    // the matrix's own value, so that a rate run's α equals its static run's exactly
+    const auto it =
+        std::find_if(m.alpha_deg.begin(), m.alpha_deg.end(), [&](double x) { return std::abs(x - a) < 1e-9; });
+    if (it != m.alpha_deg.end()) {
+      a = *it;
+      continue;
     }
+    std::string list;
+    for (double x : m.alpha_deg) list += (list.empty() ? "" : ", ") + fmt::format("{}", x);
+    throw InputError(ErrorContext{.key = "--rate-alpha",
+                                  .value = fmt::format("{}", a),
+                                  .expected = "one of the test's angles of attack (--alpha): " + list,
+                                  .detail = "a rate derivative is the slope against the static run at the same alpha"});
+  }
   double beta = m.beta_deg.front();
   for (double b : m.beta_deg)
     if (std::abs(b) < std::abs(beta)) beta = b;

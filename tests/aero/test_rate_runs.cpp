@@ -140,6 +140,7 @@ TEST(RateRuns, BadRateOptionsAreOneLineErrorsAndWriteNothing) {
       {"", "q=100", "", "--rates-rad-s", "|value| <= 1"},
       {"q=0.05", "", "85", "--rate-alpha", "one of the test's angles of attack"},
       {"", "", "80", "--rate-alpha", "--rates or --rates-rad-s"},
+      {"q=0.05", "q=1", "", "--rates-rad-s", "axis q is in both"},
   };
   for (const auto& b : bad) {
     TestSpec s = rate_spec(r.w, "bad");

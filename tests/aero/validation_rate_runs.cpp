@@ -3,11 +3,12 @@
 // The plate 1.0 × 0.6 × 0.16 m is centred on the cg at α = 90° (broadside), pitch rates q c/2V =
 // ±0.03. Exact checks, from the mirror symmetry x_b → −x_b of plate, grid and domain (CFD y → −y),
 // which turns q into −q and keeps the free stream: C_m and C_X (along x_b) are odd in q, C_Z is even,
-// the static C_m is 0; and the rate has an effect (|C_m| > 3 SE). C_mq itself is measured and
-// recorded beside quasi-steady strip theory (each strip at its local normal speed V − q x with the
-// static normal-force coefficient C_N): C_m = −C_N q L/(6V), C_mq = ∂C_m/∂(q c/2V) = −C_N/3 (c = L);
-// docs/validation/aero.md discusses the difference. Coarse: 10 cells per plate length, 3 flow
-// lengths, three runs (≈ 4 s of CPU each, one thread).
+// the static C_m is 0. And C_mq against quasi-steady
+// strip theory (each strip at its local normal speed V − q x with the static normal-force
+// coefficient C_N): C_m = −C_N q L/(6V), C_mq = ∂C_m/∂(q c/2V) = −C_N/3 (c = L): damping, C_mq < 0
+// (2 SE), within a factor of 3 of the strip value. Coarse: 10 cells per plate length, 8 flow
+// lengths (with 3 the averages lie in the start-up transient and C_mq came out +1.3:
+// docs/validation/aero.md), three runs (≈ 40 s of CPU in all, one thread).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -47,7 +48,7 @@ std::filesystem::path write_plate(const std::filesystem::path& dir) {
 }
 }  // namespace
 
-TEST(AeroValidation, RateRunsOfABroadsidePlateWithTheRealSolver) {
+TEST(AeroValidation, PitchDampingOfABroadsidePlateFromRateRuns) {
   const auto solver = flow_solver();
   if (!std::filesystem::exists(solver)) GTEST_SKIP() << "fast-flow not built beside this test (" << solver << ")";
   const auto dir = aero_test::scratch("rate-plate");
@@ -59,7 +60,7 @@ TEST(AeroValidation, RateRunsOfABroadsidePlateWithTheRealSolver) {
   s.airspeed_m_s = 50;
   s.reynolds = 1e5;
   s.grid = "10";
-  s.flow.flow_lengths = 3;
+  s.flow.flow_lengths = 8;
   s.rates = "q=-0.03,0.03";
   aero::create_test(db, s);
   aero::RunOptions o;
@@ -90,7 +91,9 @@ TEST(AeroValidation, RateRunsOfABroadsidePlateWithTheRealSolver) {
   EXPECT_NEAR(plus.mean[4], -minus.mean[4], tol(4));  // C_m odd in q
   EXPECT_NEAR(plus.mean[0], -minus.mean[0], tol(0));  // C_X odd in q
   EXPECT_NEAR(plus.mean[2], minus.mean[2], tol(2));   // C_Z even in q
-  EXPECT_GT(std::abs(plus.mean[4] - zero.mean[4]), 3 * std::hypot(plus.standard_error[4], zero.standard_error[4]));
+  EXPECT_LT(m.slope, -2 * m.standard_error);          // damping
+  EXPECT_GT(m.slope / strip, 1.0 / 3);
+  EXPECT_LT(m.slope / strip, 3.0);
   const bool symmetric =
       std::abs(plus.mean[4] + minus.mean[4]) <= tol(4) && std::abs(plus.mean[2] - minus.mean[2]) <= tol(2);
   validation::record({.section = "aero",
@@ -100,15 +103,15 @@ TEST(AeroValidation, RateRunsOfABroadsidePlateWithTheRealSolver) {
                       .reference = 0.0,
                       .tolerance = tol(4),
                       .source = "mirror symmetry of plate, grid and domain",
-                      .grid = "10 cells per plate length, 3 flow lengths",
+                      .grid = "10 cells per plate length, 8 flow lengths",
                       .passed = symmetric});
   validation::record({.section = "aero",
                       .case_name = "broadside plate pitching about its centre, q c/2V = ±0.03",
-                      .quantity = "C_mq (measured; strip theory -C_N/3 for reference, not a pass criterion)",
-                      .value = m.slope,
-                      .reference = strip,
-                      .tolerance = std::abs(strip),
+                      .quantity = "C_mq / (-C_N/3)",
+                      .value = m.slope / strip,
+                      .reference = 1.0,
+                      .tolerance = 2.0,
                       .source = "quasi-steady strip theory",
-                      .grid = "10 cells per plate length, 3 flow lengths",
-                      .passed = true});
+                      .grid = "10 cells per plate length, 8 flow lengths",
+                      .passed = m.slope < -2 * m.standard_error && m.slope / strip > 1.0 / 3 && m.slope / strip < 3});
 }
