@@ -163,13 +163,22 @@ TEST(RateRuns, BadRateOptionsAreOneLineErrorsAndWriteNothing) {
 
 TEST(RateRuns, FitBackTheKnownDerivativesAndExportThem) {
   auto r = rate_workspace("rate-fit");
-  create_test(r.w.db, rate_spec(r.w, "rates"));
+  const AeroTest t = create_test(r.w.db, rate_spec(r.w, "rates"));
+  // a rate run's folder deleted by hand is rebuilt from the template with its [frame]
+  const auto gone = std::filesystem::path(t.record.folder) / "runs" / "a+080.0_b+000.0_q+0.050";
+  const std::string before = read(gone / "case.toml");
+  std::filesystem::remove_all(gone);
   RunOptions o;
   o.jobs = 2;
   o.solver.program = r.solver;
   o.runner.poll_s = 0.02;
   const auto report = run_test(r.w.db, "rates", o);
   ASSERT_EQ(report.summary.succeeded, 15);
+  EXPECT_EQ(report.rebuilt, 1);
+  const std::string after = read(gone / "case.toml");
+  EXPECT_EQ(after.substr(after.find("[grid]")), before.substr(before.find("[grid]")));  // same case (header aside)
+  // run again: all complete, nothing runs (resumable like the static runs)
+  EXPECT_EQ(run_test(r.w.db, "rates", o).skipped_done, 15);
 
   const FitSet f = fit_test(r.w.db, "rates", {});
   // The static fit uses the 5 static runs only (a rate run at α = 80° would pull C_m off its line).
