@@ -809,9 +809,27 @@ std::string aero_model_toml(const FitSet& f, const ModelExportOptions& o) {
                    trim ? "the trim of the fitted Cm (Cm = 0, dCm/dalpha < 0), linear in alpha between the rate runs"
                         : "alpha_center (the fitted Cm has no trim in the fitted range)");
   s += fmt::format("source = {}\n", quoted(fmt::format("rotating-frame CFD runs of aero test {}", f.test.name)));
+  // several α: tables over the union of the rate runs' α (each derivative linear between its own)
+  std::set<double> grid;
+  for (const auto& r : f.rates) grid.insert(r.alpha_deg.begin(), r.alpha_deg.end());
+  if (grid.size() >= 2) {
+    std::string g;
+    for (double a : grid) g += (g.empty() ? "" : ", ") + num(a);
+    s += fmt::format(
+        "alpha_table_deg = [{}]   # the derivatives are tables over these alpha: linear between, held "
+        "beyond\n",
+        g);
+  }
   for (const auto& r : f.rates) {
     const RateSlope v = r.at(at);
-    s += fmt::format("{} = {}   # +- {:.3g} (1 SE)\n", r.key, num(v.slope), v.standard_error);
+    if (grid.size() >= 2) {
+      std::string values;
+      for (double a : grid) values += (values.empty() ? "" : ", ") + num(r.at(a).slope);
+      s += fmt::format("{} = [{}]   # at alpha_deg: {:.6g} +- {:.3g} (1 SE)\n", r.key, values, v.slope,
+                       v.standard_error);
+    } else {
+      s += fmt::format("{} = {}   # +- {:.3g} (1 SE)\n", r.key, num(v.slope), v.standard_error);
+    }
   }
   s += "# By alpha (deg): value +- SE [runs]\n";
   for (const auto& r : f.rates) {

@@ -1,6 +1,7 @@
 #include "dynamics/aero_model.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -181,19 +182,29 @@ bool AeroModel::in_fitted_range(double a, double b) const {
   return alpha_ok && b >= beta_min_rad - tol && b <= beta_max_rad + tol;
 }
 
-double AeroModel::dimensional_rate(RateIndex r, double V, double rho) const {
+double RateDerivative::value_at(const std::vector<double>& grid, double alpha) const {
+  if (by_alpha.empty() || by_alpha.size() != grid.size() || !std::isfinite(alpha)) return value;
+  if (alpha <= grid.front()) return by_alpha.front();
+  if (alpha >= grid.back()) return by_alpha.back();
+  std::size_t k = 1;
+  while (grid[k] < alpha) ++k;
+  const double w = (alpha - grid[k - 1]) / (grid[k] - grid[k - 1]);
+  return (1 - w) * by_alpha[k - 1] + w * by_alpha[k];
+}
+
+double AeroModel::dimensional_rate(RateIndex r, double V, double rho, double alpha) const {
   const RateDerivative& d = rates[static_cast<std::size_t>(r)];
   if (!d.given) return 0.0;
   if (d.dimensional) return d.value;
   const double len = rate_length(*this, r);
-  return rho * V * reference.area_m2 * len * len * d.value / (4.0 * rate_inertia(*this, r)) /
+  return rho * V * reference.area_m2 * len * len * d.value_at(rates_alpha_rad, alpha) / (4.0 * rate_inertia(*this, r)) /
          ((r == rXq || r == rZq || r == rYp || r == rYr) ? len : 1.0);
 }
 
-double AeroModel::nondimensional_rate(RateIndex r, double V, double rho) const {
+double AeroModel::nondimensional_rate(RateIndex r, double V, double rho, double alpha) const {
   const RateDerivative& d = rates[static_cast<std::size_t>(r)];
   if (!d.given) return 0.0;
-  if (!d.dimensional) return d.value;
+  if (!d.dimensional) return d.value_at(rates_alpha_rad, alpha);
   const double len = rate_length(*this, r);
   const double per = rho * V * reference.area_m2 * len * len / (4.0 * rate_inertia(*this, r)) /
                      ((r == rXq || r == rZq || r == rYp || r == rYr) ? len : 1.0);
@@ -212,7 +223,7 @@ std::pair<Vec3<frame::Body>, Vec3<frame::Body>> AeroModel::force_moment(const Ve
   auto rate = [&](RateIndex i) {
     return rates[static_cast<std::size_t>(i)].given &&
                    (rates[static_cast<std::size_t>(i)].dimensional || a.airspeed > 0)
-               ? dimensional_rate(i, a.airspeed, rho) * rate_inertia(*this, i)
+               ? dimensional_rate(i, a.airspeed, rho, a.alpha) * rate_inertia(*this, i)
                : 0.0;
   };
   force += Vec3<frame::Body>(rate(rXq) * q, rate(rYp) * p + rate(rYr) * r, rate(rZq) * q);
@@ -350,6 +361,13 @@ AeroModel load_aero_model(const Config& cfg) {
   rates.text("reference_point", {.def = std::string("cg"), .choices = {"cg"}});
   m.rates_alpha_deg = rates.optional_real("alpha_deg", {.min = -360.0, .max = 360.0});
   m.rates_source = rates.text("source", {.def = std::string("")});
+  if (rates.has("alpha_table_deg")) {
+    const auto grid = rates.reals("alpha_table_deg", 0, {.min = -360.0, .max = 360.0});
+    if (grid.size() < 2 || !std::is_sorted(grid.begin(), grid.end()) ||
+        std::adjacent_find(grid.begin(), grid.end()) != grid.end())
+      rates.fail("alpha_table_deg", "a strictly ascending array of at least two angles, deg");
+    for (double a : grid) m.rates_alpha_rad.push_back(units::deg_to_rad(a));
+  }
   for (std::size_t i = 0; i < rate_count; ++i) {
     RateDerivative& d = m.rates[i];
     const bool dim = rates.has(rate_dimensional_keys[i]), nondim = rates.has(rate_nondimensional_keys[i]);
@@ -357,7 +375,19 @@ AeroModel load_aero_model(const Config& cfg) {
       rates.fail(rate_nondimensional_keys[i],
                  fmt::format("either {} or {}, not both", rate_dimensional_keys[i], rate_nondimensional_keys[i]));
     if (nondim) {
-      d = {rates.real(rate_nondimensional_keys[i]), false, true};
+      const toml::node* n = rates.raw(rate_nondimensional_keys[i]);
+      if (n && n->is_array()) {
+        // tabulated in α: one value per alpha_table_deg
+        if (m.rates_alpha_rad.empty())
+          rates.fail(rate_nondimensional_keys[i], "a number, or an array with alpha_table_deg given");
+        d.by_alpha = rates.reals(rate_nondimensional_keys[i], m.rates_alpha_rad.size());
+        d.dimensional = false;
+        d.given = true;
+        d.value = d.value_at(m.rates_alpha_rad,
+                             m.rates_alpha_deg ? units::deg_to_rad(*m.rates_alpha_deg) : m.rates_alpha_rad.front());
+      } else {
+        d = {rates.real(rate_nondimensional_keys[i]), false, true};
+      }
     } else {
       d = {rates.real(rate_dimensional_keys[i], {.def = 0.0}), true, dim};
     }

@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <string>
@@ -69,9 +70,14 @@ inline constexpr std::array<const char*, rate_count> rate_nondimensional_keys = 
                                                                                  "Clp", "Clr", "Cnp", "Cnr"};
 
 struct RateDerivative {
-  double value = 0;         // in the units of its key
+  double value = 0;         // in the units of its key (a table's value at [rates] alpha_deg, else its first)
   bool dimensional = true;  // false: non-dimensional
   bool given = false;       // false: absent, zero
+  // Non-dimensional only: the values at AeroModel::rates_alpha_rad ([rates] alpha_table_deg), linear
+  // in α between them and held beyond; empty: `value` at every α.
+  std::vector<double> by_alpha;
+  // The value at α (rad); `value` when there is no table or α is NaN.
+  double value_at(const std::vector<double>& alpha_grid_rad, double alpha_rad) const;
 };
 
 struct AeroModel {
@@ -100,6 +106,7 @@ struct AeroModel {
   // What the [rates] table says about itself (docs/aero-model.md): body axes about the cg are the only
   // convention read; the α they were taken at and their provenance are kept for reports.
   std::optional<double> rates_alpha_deg;  // [rates] alpha_deg
+  std::vector<double> rates_alpha_rad;    // [rates] alpha_table_deg (empty: scalar derivatives)
   std::string rates_source;               // [rates] source ("" when not said)
 
   // Extra slopes added by parameter studies (root loci): C += d_alpha (alpha - slope_center_alpha)
@@ -121,8 +128,11 @@ struct AeroModel {
 
   // Dimensional value (SI, per mass or inertia as documented above) of a rate derivative at
   // airspeed V and density rho; and its non-dimensional value.
-  double dimensional_rate(RateIndex r, double airspeed_m_s, double density_kg_m3) const;
-  double nondimensional_rate(RateIndex r, double airspeed_m_s, double density_kg_m3) const;
+  // A derivative tabulated in α is taken at alpha_rad (NaN: its `value`).
+  double dimensional_rate(RateIndex r, double airspeed_m_s, double density_kg_m3,
+                          double alpha_rad = std::numeric_limits<double>::quiet_NaN()) const;
+  double nondimensional_rate(RateIndex r, double airspeed_m_s, double density_kg_m3,
+                             double alpha_rad = std::numeric_limits<double>::quiet_NaN()) const;
 
   // Aerodynamic force and moment (N, N m; body axes, about the cg) at body velocity relative to
   // the air `velocity_m_s`, angular rate `omega_rad_s` and density `rho`.

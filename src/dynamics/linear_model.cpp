@@ -49,7 +49,8 @@ LinearModel linearize(const AeroModel& m, const TrimPoint& t) {
   nd.Cl_beta = Cb.Cl;
   nd.Cn_beta = Cb.Cn;
   double* nd_rate[rate_count] = {&nd.CXq, &nd.CZq, &nd.Cmq, &nd.CYp, &nd.CYr, &nd.Clp, &nd.Clr, &nd.Cnp, &nd.Cnr};
-  for (int r = 0; r < rate_count; ++r) *nd_rate[r] = m.nondimensional_rate(static_cast<RateIndex>(r), V0, rho);
+  for (int r = 0; r < rate_count; ++r)
+    *nd_rate[r] = m.nondimensional_rate(static_cast<RateIndex>(r), V0, rho, t.alpha_rad);
 
   // dimensional derivatives (the paper's formulas, body axes)
   DimensionalDerivatives& d = L.dimensional;
@@ -61,18 +62,18 @@ LinearModel linearize(const AeroModel& m, const TrimPoint& t) {
   d.Zw = k * (W0 / V0 * C.CZ + U0 / (2 * V0) * Ca.CZ);
   d.Mu = km * (U0 / V0 * C.Cm - W0 / (2 * V0) * Ca.Cm);
   d.Mw = km * (W0 / V0 * C.Cm + U0 / (2 * V0) * Ca.Cm);
-  d.Xq = m.dimensional_rate(rXq, V0, rho);
-  d.Zq = m.dimensional_rate(rZq, V0, rho);
-  d.Mq = m.dimensional_rate(rMq, V0, rho);
+  d.Xq = m.dimensional_rate(rXq, V0, rho, t.alpha_rad);
+  d.Zq = m.dimensional_rate(rZq, V0, rho, t.alpha_rad);
+  d.Mq = m.dimensional_rate(rMq, V0, rho, t.alpha_rad);
   d.Yv = rho * S * V0 / (2 * m.mass_kg) * Cb.CY;
   d.Lv = rho * S * V0 * b / (2 * Ixx) * Cb.Cl;
   d.Nv = rho * S * V0 * b / (2 * Izz) * Cb.Cn;
-  d.Yp = m.dimensional_rate(rYp, V0, rho);
-  d.Yr = m.dimensional_rate(rYr, V0, rho);
-  d.Lp = m.dimensional_rate(rLp, V0, rho);
-  d.Lr = m.dimensional_rate(rLr, V0, rho);
-  d.Np = m.dimensional_rate(rNp, V0, rho);
-  d.Nr = m.dimensional_rate(rNr, V0, rho);
+  d.Yp = m.dimensional_rate(rYp, V0, rho, t.alpha_rad);
+  d.Yr = m.dimensional_rate(rYr, V0, rho, t.alpha_rad);
+  d.Lp = m.dimensional_rate(rLp, V0, rho, t.alpha_rad);
+  d.Lr = m.dimensional_rate(rLr, V0, rho, t.alpha_rad);
+  d.Np = m.dimensional_rate(rNp, V0, rho, t.alpha_rad);
+  d.Nr = m.dimensional_rate(rNr, V0, rho, t.alpha_rad);
   // primed: the roll and yaw equations solved together with the product of inertia
   Eigen::Matrix2d Ilat;
   Ilat << Ixx, I(0, 2), I(2, 0), Izz;

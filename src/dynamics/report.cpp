@@ -159,7 +159,8 @@ std::string format_report(const DynamicsAnalysis& a, UnitSystem u) {
       given += fmt::format("{}{} = {:g}", given.empty() ? "" : ", ",
                            d.dimensional ? rate_dimensional_keys[static_cast<std::size_t>(r)]
                                          : rate_nondimensional_keys[static_cast<std::size_t>(r)],
-                           d.value);
+                           d.value) +
+               (d.by_alpha.empty() ? "" : " (table over alpha)");
     else
       missing +=
           fmt::format("{}{}", missing.empty() ? "" : ", ", rate_nondimensional_keys[static_cast<std::size_t>(r)]);

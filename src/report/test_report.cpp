@@ -366,7 +366,7 @@ TestReport write_test_report(const fs::path& database, const std::string& test, 
               std::find(dynamics::rate_nondimensional_keys.begin(), dynamics::rate_nondimensional_keys.end(), r.key) -
               dynamics::rate_nondimensional_keys.begin());
           rows.push_back({r.key, num(v.slope) + " ± " + num(v.standard_error, 2),
-                          num(model.dimensional_rate(idx, a.trim.airspeed_m_s, a.trim.density_kg_m3)),
+                          num(model.dimensional_rate(idx, a.trim.airspeed_m_s, a.trim.density_kg_m3, a.trim.alpha_rad)),
                           dynamics::rate_dimensional_keys[static_cast<std::size_t>(idx)], by_alpha});
         }
         page.table({"derivative", fmt::format("at α = {}°", num(at)), "dimensional at the trim", "unit key",

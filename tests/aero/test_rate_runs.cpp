@@ -219,10 +219,15 @@ TEST(RateRuns, FitBackTheKnownDerivativesAndExportThem) {
   ASSERT_TRUE(m.rates_alpha_deg.has_value());
   EXPECT_NEAR(*m.rates_alpha_deg, *f.trim_alpha_deg(), 1e-9);
   EXPECT_NE(m.rates_source.find("rates"), std::string::npos);
+  EXPECT_NE(text.find("alpha_table_deg = [80, 100]"), std::string::npos);  // rate runs at two α: tables
+  ASSERT_EQ(m.rates_alpha_rad.size(), 2u);
   for (std::size_t k = 0; k < 9; ++k) {
     EXPECT_TRUE(m.rates[k].given);
     EXPECT_FALSE(m.rates[k].dimensional);
+    ASSERT_EQ(m.rates[k].by_alpha.size(), 2u);
     EXPECT_NEAR(m.rates[k].value, kTrue[k], 0.02) << dynamics::rate_nondimensional_keys[k];
+    // the table's value at the trim is the fit's value there
+    EXPECT_NEAR(m.rates[k].value, f.rates[k].at(*f.trim_alpha_deg()).slope, 1e-12);
   }
   // The analysis uses them: the pitch damping M_q = ρ V S c² C_mq / (4 I_yy) at the trim speed.
   const dynamics::DynamicsAnalysis a = dynamics::analyze_model(m);

@@ -190,6 +190,38 @@ TEST(AeroModel, BadInputsAreOneLineInputErrors) {
   EXPECT_NE(load_error(m, {"rates.reference_point=\"nose\""}).find("reference_point"), std::string::npos);
 }
 
+// Rate derivatives tabulated in α ([rates] alpha_table_deg): linear between the nodes, held beyond,
+// in the force model (at the current α) and in the linear model (at the trim α); a scalar where no
+// array is given; errors for an array without a grid or of the wrong length.
+TEST(AeroModel, RateTablesOverAlpha) {
+  const std::string base = replace(fixtures::issue_model, "Mq_per_s = 0.0\n", "");
+  const AeroModel m = load_aero_model(fast::Config::from_string(
+      base, "m.toml", {"rates.alpha_table_deg=[90, 110]", "rates.Cmq=[-1.0, -3.0]", "rates.Clp=-0.4"}));
+  ASSERT_EQ(m.rates_alpha_rad.size(), 2u);
+  const double V = 50, rho = 1.2;
+  auto cmq = [&](double a_deg) { return m.nondimensional_rate(rMq, V, rho, a_deg * std::numbers::pi / 180); };
+  EXPECT_NEAR(cmq(100), -2.0, 1e-12);
+  EXPECT_NEAR(cmq(95), -1.5, 1e-12);
+  EXPECT_NEAR(cmq(80), -1.0, 1e-12);   // held below
+  EXPECT_NEAR(cmq(130), -3.0, 1e-12);  // and above
+  EXPECT_NEAR(m.nondimensional_rate(rLp, V, rho, 2.0), -0.4, 1e-12);
+  // M_q = ρ V S c² C_mq / (4 I_yy) at α = 105°
+  EXPECT_NEAR(m.dimensional_rate(rMq, V, rho, 105 * std::numbers::pi / 180),
+              rho * V * 0.6 * 1.8 * 1.8 * -2.5 / (4 * 13.5), 1e-12);
+  // the pitching moment of a pitch rate at α = 100°: q S c C_mq (q c / 2V)
+  const double a = 100 * std::numbers::pi / 180, q = 0.3;
+  using fast::Vec3;
+  using fast::frame::Body;
+  const auto [f0, m0] = m.force_moment(fast::body_velocity({V, a, 0}), Vec3<Body>(0, 0, 0), rho);
+  const auto [f1, m1] = m.force_moment(fast::body_velocity({V, a, 0}), Vec3<Body>(0, q, 0), rho);
+  EXPECT_NEAR(m1.y() - m0.y(), 0.5 * rho * V * V * 0.6 * 1.8 * -2.0 * q * 1.8 / (2 * V), 1e-9);
+  EXPECT_NE(load_error(base, {"rates.Cmq=[-1.0, -3.0]"}).find("alpha_table_deg"), std::string::npos);
+  EXPECT_NE(load_error(base, {"rates.alpha_table_deg=[90, 110]", "rates.Cmq=[-1.0, -3.0, 2.0]"}).find("Cmq"),
+            std::string::npos);
+  EXPECT_NE(load_error(fixtures::issue_model, {"rates.alpha_table_deg=[110, 90]"}).find("alpha_table_deg"),
+            std::string::npos);
+}
+
 // The convention keys of [rates] written by fast aero fit for CFD rate derivatives.
 TEST(AeroModel, RatesConventionKeysAreKept) {
   fast::Config cfg = fast::Config::from_string(fixtures::issue_model, "m.toml",
