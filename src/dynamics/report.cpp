@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "core/error.hpp"
 #include "core/units.hpp"
@@ -102,16 +104,33 @@ std::string format_rate_comparison(const DynamicsAnalysis& w, const DynamicsAnal
                                                                           {&w.lateral, &p.lateral}};
   for (const auto& [pa, pb] : blocks) {
     const ModalAnalysis &a = *pa, &b = *pb;
-    for (std::size_t i = 0; i < std::max(a.modes.size(), b.modes.size()); ++i) {
-      auto cell = [](const ModalAnalysis& m, std::size_t k) {
-        if (k >= m.modes.size()) return fmt::format("{:<28} {:>24} {:>8}", "", "", "");
-        const Mode& md = m.modes[k];
-        return fmt::format("{:<28} {:>24} {}", md.name,
-                           md.oscillatory ? eig(md.eigenvalue) + ", conj." : eig(md.eigenvalue),
-                           opt(md.zeta, "{:8.4f}"));
-      };
-      o += fmt::format("  {}   {}\n", cell(a, i), cell(b, i));
-    }
+    auto cell = [](const Mode* md) {
+      if (!md) return fmt::format("{:<28} {:>24} {:>8}", "", "", "");
+      return fmt::format("{:<28} {:>24} {}", md->name,
+                         md->oscillatory ? eig(md->eigenvalue) + ", conj." : eig(md->eigenvalue),
+                         opt(md->zeta, "{:8.4f}"));
+    };
+    // pair the modes by name (" (unstable)" aside: the rates may change it), then the rest in order
+    auto base = [](const std::string& n) { return n.substr(0, n.find(" (")); };
+    std::vector<bool> used(b.modes.size(), false);
+    std::vector<const Mode*> partner(a.modes.size(), nullptr);
+    for (std::size_t i = 0; i < a.modes.size(); ++i)
+      for (std::size_t k = 0; k < b.modes.size(); ++k)
+        if (!used[k] && base(a.modes[i].name) == base(b.modes[k].name)) {
+          partner[i] = &b.modes[k];
+          used[k] = true;
+          break;
+        }
+    for (std::size_t i = 0; i < a.modes.size(); ++i)
+      for (std::size_t k = 0; k < b.modes.size() && !partner[i]; ++k)
+        if (!used[k]) {
+          partner[i] = &b.modes[k];
+          used[k] = true;
+        }
+    for (std::size_t i = 0; i < a.modes.size(); ++i)
+      o += fmt::format("  {}   {}\n", cell(&a.modes[i]), cell(partner[i]));
+    for (std::size_t k = 0; k < b.modes.size(); ++k)
+      if (!used[k]) o += fmt::format("  {}   {}\n", cell(nullptr), cell(&b.modes[k]));
   }
   return o + "\n";
 }

@@ -48,3 +48,24 @@ TEST(Report, TablesAndUsUnits) {
   EXPECT_EQ(unit_system("us"), UnitSystem::us);
   EXPECT_THROW(unit_system("cgs"), fast::InputError);
 }
+
+// The modes with a model's rate derivatives next to the paper-style estimate's (all rates 0): the
+// estimate's model has no rate derivative, the same trim, and the table pairs the modes by name.
+TEST(Report, RateComparisonPairsTheModesByName) {
+  const AeroModel m = fixtures::example("parachutist");  // Clp = -0.30, Cnr = -0.15
+  ASSERT_TRUE(has_rate_derivatives(m));
+  const AeroModel paper = with_paper_rate_estimate(m);
+  EXPECT_FALSE(has_rate_derivatives(paper));
+  const DynamicsAnalysis a = analyze_model(m), p = analyze_model(paper, a.trim.alpha_rad);
+  EXPECT_DOUBLE_EQ(p.trim.alpha_rad, a.trim.alpha_rad);
+  EXPECT_DOUBLE_EQ(p.linear.lateral.A(1, 1), 0.0);  // L'_p = 0 without C_lp and C_np
+  EXPECT_LT(a.linear.lateral.A(1, 1), 0.0);
+  const std::string t = format_rate_comparison(a, p);
+  std::size_t n = 0;
+  for (std::size_t pos = 0; (pos = t.find('\n', pos)) != std::string::npos; ++pos) ++n;
+  EXPECT_EQ(n, 4 + a.longitudinal.modes.size() + a.lateral.modes.size());  // 3 heading lines + a blank one
+  // the roll subsidence of both on one line
+  const auto line =
+      t.substr(t.find("roll subsidence"), t.find('\n', t.find("roll subsidence")) - t.find("roll subsidence"));
+  EXPECT_NE(line.find("roll subsidence", 5), std::string::npos) << line;
+}
