@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "core/error.hpp"
 #include "core/units.hpp"
@@ -92,6 +94,47 @@ std::string format_modes(const ModalAnalysis& m, UnitSystem u, const std::string
   return o;
 }
 
+std::string format_rate_comparison(const DynamicsAnalysis& w, const DynamicsAnalysis& p) {
+  std::string o = fmt::format("Modes with the rate derivatives of [rates]{} next to the paper-style estimate\n",
+                              w.model.rates_source.empty() ? "" : " (" + w.model.rates_source + ")");
+  o += "(X_q = Z_q = 0, M_q = 0 nominal, no lateral rate derivatives; paper sec. VI.D), same trim\n";
+  o += fmt::format("  {:<28} {:>24} {:>8}   {:<28} {:>24} {:>8}\n", "mode ([rates])", "eigenvalue, 1/s", "zeta",
+                   "mode (paper-style)", "eigenvalue, 1/s", "zeta");
+  const std::pair<const ModalAnalysis*, const ModalAnalysis*> blocks[] = {{&w.longitudinal, &p.longitudinal},
+                                                                          {&w.lateral, &p.lateral}};
+  for (const auto& [pa, pb] : blocks) {
+    const ModalAnalysis &a = *pa, &b = *pb;
+    auto cell = [](const Mode* md) {
+      if (!md) return fmt::format("{:<28} {:>24} {:>8}", "", "", "");
+      return fmt::format("{:<28} {:>24} {}", md->name,
+                         md->oscillatory ? eig(md->eigenvalue) + ", conj." : eig(md->eigenvalue),
+                         opt(md->zeta, "{:8.4f}"));
+    };
+    // pair the modes by name (" (unstable)" aside: the rates may change it), then the rest in order
+    auto base = [](const std::string& n) { return n.substr(0, n.find(" (")); };
+    std::vector<bool> used(b.modes.size(), false);
+    std::vector<const Mode*> partner(a.modes.size(), nullptr);
+    for (std::size_t i = 0; i < a.modes.size(); ++i)
+      for (std::size_t k = 0; k < b.modes.size(); ++k)
+        if (!used[k] && base(a.modes[i].name) == base(b.modes[k].name)) {
+          partner[i] = &b.modes[k];
+          used[k] = true;
+          break;
+        }
+    for (std::size_t i = 0; i < a.modes.size(); ++i)
+      for (std::size_t k = 0; k < b.modes.size() && !partner[i]; ++k)
+        if (!used[k]) {
+          partner[i] = &b.modes[k];
+          used[k] = true;
+        }
+    for (std::size_t i = 0; i < a.modes.size(); ++i)
+      o += fmt::format("  {}   {}\n", cell(&a.modes[i]), cell(partner[i]));
+    for (std::size_t k = 0; k < b.modes.size(); ++k)
+      if (!used[k]) o += fmt::format("  {}   {}\n", cell(nullptr), cell(&b.modes[k]));
+  }
+  return o + "\n";
+}
+
 std::string format_report(const DynamicsAnalysis& a, UnitSystem u) {
   const AeroModel& m = a.model;
   const bool us = u == UnitSystem::us;
@@ -135,7 +178,8 @@ std::string format_report(const DynamicsAnalysis& a, UnitSystem u) {
       given += fmt::format("{}{} = {:g}", given.empty() ? "" : ", ",
                            d.dimensional ? rate_dimensional_keys[static_cast<std::size_t>(r)]
                                          : rate_nondimensional_keys[static_cast<std::size_t>(r)],
-                           d.value);
+                           d.value) +
+               (d.by_alpha.empty() ? "" : " (table over alpha)");
     else
       missing +=
           fmt::format("{}{}", missing.empty() ? "" : ", ", rate_nondimensional_keys[static_cast<std::size_t>(r)]);
