@@ -145,6 +145,7 @@ FlowCase make_flow_case(const TestGeometry& g, const std::vector<std::string>& p
   fc.moment_reference_m = g.cg();
   fc.dynamic_pressure_Pa = dynamic_pressure(run.density_kg_m3, run.airspeed_m_s);
   fc.reference = reference;
+  fc.far_field_sides = s.far_field_sides || run.is_rate_run();
   if (run.is_rate_run())
     fc.frame = RotatingFrame{g.rotation * body_rates_rad_s(run.rate_hat, run.airspeed_m_s, reference), g.cg()};
   return fc;

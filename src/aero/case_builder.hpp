@@ -89,6 +89,10 @@ struct FlowRunSettings {
   double cfl = 0.5;
   std::string sgs_model = "vreman";    // vreman | dynamic-vreman | none
   double output_interval_lengths = 0;  // field output every · D / V (0: only at the end)
+  // The faces the free stream runs along: the far field (inflow faces) instead of free slip. Set
+  // for every run of a test with rate runs: a turning frame's far field V∞ − Ω × r crosses those
+  // faces, and the static runs the rate derivatives are taken against need the same boundaries.
+  bool far_field_sides = false;
 };
 
 // One run's physical inputs.
@@ -126,6 +130,7 @@ struct FlowCase {
   double dynamic_pressure_Pa = 0;
   ReferenceGeometry reference;
   std::optional<RotatingFrame> frame;  // rate runs only
+  bool far_field_sides = false;        // FlowRunSettings::far_field_sides
 };
 
 // Angle between the inflow of a run and +x_c, rad.

@@ -46,7 +46,8 @@ std::string case_toml(const FlowCase& c) {
                      num(a.max_spacing));
   }
   // Each face by the sign of the free stream's normal component there: inflow (the whole vector)
-  // where the free stream enters, outflow where it leaves, free slip where it runs along the face.
+  // where the free stream enters, outflow where it leaves, free slip where it runs along the face
+  // (or the far field, inflow, with far_field_sides: a test with rate runs).
   // A run away from the test's reference angles has a lateral component (V sin 30° at 30° off):
   // free-slip side walls would block it and turn the flow back toward +x near the body.
   s += "[boundary]\n";
@@ -60,6 +61,8 @@ std::string case_toml(const FlowCase& c) {
         s += fmt::format("{} = {{ type = \"inflow\", velocity_m_s = {} }}\n", face_names[d][side], vec(c.inflow_m_s));
       else if (into < -kLateralFlowTolerance * speed)
         s += fmt::format("{} = {{ type = \"outflow\" }}\n", face_names[d][side]);
+      else if (c.far_field_sides)  // the far field, also where the free stream runs along the face
+        s += fmt::format("{} = {{ type = \"inflow\", velocity_m_s = {} }}\n", face_names[d][side], vec(c.inflow_m_s));
       else
         s += fmt::format("{} = {{ type = \"free_slip\" }}\n", face_names[d][side]);
     }

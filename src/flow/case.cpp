@@ -111,13 +111,15 @@ RotatingFrame read_frame(const Section& s, const BoundarySet& bc, const Grid& g)
     if (bc.faces[face].type == BoundaryType::inflow && bc.faces[face].velocity != v)
       s.fail("rotation_rad_s", "inflow faces of one free stream V∞ (the same velocity_m_s on each)",
              fmt::format("boundary.{} differs from the first inflow face", BoundarySet::face_name(face)));
-  // on a face the free stream enters, the inward speed (V∞ − Ω × r)·n is linear: its least value is
-  // at a corner; it must stay positive there, which bounds |Ω| along this rotation axis
+  // on a face the free stream enters (its inward component at least |V∞|/√3: the faces across the
+  // stream, not those it runs along at a small angle), the inward speed (V∞ − Ω × r)·n is linear:
+  // its least value is at a corner; it must stay positive there, which bounds |Ω| about this axis
+  const double v_norm = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
   for (int face = 0; face < 6; ++face) {
     if (bc.faces[face].type != BoundaryType::inflow) continue;
     const int d = face / 2, side = face % 2;
     const double inward = side == 0 ? 1.0 : -1.0;
-    if (!(v[d] * inward > 0.0)) continue;
+    if (!(v[d] * inward >= v_norm / std::sqrt(3.0)) || v_norm == 0.0) continue;
     const int d1 = (d + 1) % 3, d2 = (d + 2) % 3;
     double worst = 1e300, limit = 1e300;
     Vec3d at{};

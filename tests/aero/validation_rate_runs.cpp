@@ -13,6 +13,8 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 
@@ -62,6 +64,9 @@ TEST(AeroValidation, PitchDampingOfABroadsidePlateFromRateRuns) {
   s.grid = "10";
   s.flow.flow_lengths = 8;
   s.rates = "q=-0.03,0.03";
+  if (const char* w = std::getenv("FAST_RATE_PLATE_DOMAIN")) {  // "width,height" in plate lengths (docs)
+    std::sscanf(w, "%lf,%lf", &s.placement.domain_width, &s.placement.domain_height);
+  }
   aero::create_test(db, s);
   aero::RunOptions o;
   o.jobs = 1;
