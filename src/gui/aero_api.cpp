@@ -33,12 +33,7 @@ using units::rad_to_deg;
 namespace {
 
 [[noreturn]] void bad(const std::string& message) {
-  throw ApiError(400, message);
-}
-
-const json& object_body(const json& body) {
-  if (!body.is_object()) bad("the request body: expected a JSON object");
-  return body;
+  bad_request(message);
 }
 
 // An angle list as the command line takes it: a string ("60:120:10", "80,100") or a number.

@@ -27,12 +27,7 @@ using namespace fast::manikin;
 namespace {
 
 [[noreturn]] void bad(const std::string& message) {
-  throw ApiError(400, message);
-}
-
-const json& object_body(const json& body) {
-  if (!body.is_object()) bad("the request body: expected a JSON object");
-  return body;
+  bad_request(message);
 }
 
 // A finite number under `key` (unit in the message), or nothing when absent.

@@ -35,6 +35,15 @@ class ApiError : public std::runtime_error {
   int status_;
 };
 
+// A 400 answer with `message`; the request body as a JSON object (else 400).
+[[noreturn]] inline void bad_request(const std::string& message) {
+  throw ApiError(400, message);
+}
+inline const nlohmann::json& object_body(const nlohmann::json& body) {
+  if (!body.is_object()) bad_request("the request body: expected a JSON object");
+  return body;
+}
+
 // Stature (m) and mass (kg) of the ANSUR II population of `sex` at a percentile (1–99): the
 // survey's mean + z·SD of each, z the standard normal quantile (both at the same percentile).
 struct Preset {
