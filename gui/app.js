@@ -690,42 +690,53 @@ async function showTest(name) {
   }
 }
 
-// The pressure on the body (the server's sample per triangle), seen from upstream: the triangles
-// projected on the (y, z) plane of the CFD axes, farthest first, coloured blue (low) to red (high).
+// The pressure on the body (the server's sample per triangle) in a 3-D view of its own: the run's
+// surface in CFD axes (the stream along +x), seen first from upstream; orbit, pan and zoom as in the
+// main view. Blue (low) to red (high), unlit so that the colour is the pressure.
+let surfaceRenderer = null;
 function drawSurface(s) {
   const W = 380, H = 300, P = s.positions_m, I = s.indices;
-  let y0 = Infinity, y1 = -Infinity, z0 = Infinity, z1 = -Infinity;
-  for (let k = 0; k < P.length; k += 3) {
-    y0 = Math.min(y0, P[k + 1]); y1 = Math.max(y1, P[k + 1]); z0 = Math.min(z0, P[k + 2]); z1 = Math.max(z1, P[k + 2]);
-  }
-  const scale = 0.9 * Math.min(W / Math.max(y1 - y0, 1e-9), H / Math.max(z1 - z0, 1e-9));
-  // seen from upstream (looking along +x, z up): y to the left
-  const sx = (y) => W / 2 - (y - 0.5 * (y0 + y1)) * scale, sy = (z) => H / 2 - (z - 0.5 * (z0 + z1)) * scale;
-  const order = [...Array(s.triangles).keys()].map((t) => [t, P[3 * I[3 * t]] + P[3 * I[3 * t + 1]] + P[3 * I[3 * t + 2]]]);
-  order.sort((a, b) => b[1] - a[1]);  // larger x (downstream, farther) first
-  const cv = Object.assign(document.createElement("canvas"), { width: W, height: H });
-  cv.dataset.surface = s.label;
-  const g = cv.getContext("2d");
-  g.fillStyle = "#fff"; g.fillRect(0, 0, W, H);
   const lo = s.min ?? 0, hi = s.max ?? 1, mid = 0.5 * (lo + hi), half = Math.max(0.5 * (hi - lo), 1e-12);
-  for (const [t] of order) {
+  const pos = new Float32Array(9 * s.triangles), col = new Float32Array(9 * s.triangles);
+  for (let t = 0; t < s.triangles; t++) {
     const p = s.pressure_pa[t];
-    let rgb = [150, 150, 150];
+    let rgb = [0.6, 0.6, 0.6];
     if (p != null) {
       const u = Math.max(-1, Math.min(1, (p - mid) / half));
-      rgb = u < 0 ? [255 * (1 + u), 255 * (1 + u), 255] : [255, 255 * (1 - u), 255 * (1 - u)];
+      rgb = u < 0 ? [1 + u, 1 + u, 1] : [1, 1 - u, 1 - u];
     }
-    g.fillStyle = g.strokeStyle = `rgb(${rgb.map(Math.round).join(",")})`;
-    g.beginPath();
-    for (let k = 0; k < 3; k++) {
-      const v = I[3 * t + k];
-      (k ? g.lineTo : g.moveTo).call(g, sx(P[3 * v + 1]), sy(P[3 * v + 2]));
-    }
-    g.closePath(); g.fill(); g.stroke();
+    for (let k = 0; k < 3; k++)
+      for (let c = 0; c < 3; c++) {
+        pos[9 * t + 3 * k + c] = P[3 * I[3 * t + k] + c];
+        col[9 * t + 3 * k + c] = rgb[c];
+      }
   }
+  const geo = new THREE.BufferGeometry();
+  geo.setAttribute("position", new THREE.BufferAttribute(pos, 3));
+  geo.setAttribute("color", new THREE.BufferAttribute(col, 3));
+  geo.computeBoundingBox();
+  const scene3 = new THREE.Scene();
+  scene3.add(new THREE.Mesh(geo, new THREE.MeshBasicMaterial({ vertexColors: true, side: THREE.DoubleSide })));
+  if (surfaceRenderer) { surfaceRenderer.dispose(); surfaceRenderer.forceContextLoss(); }
+  const r = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+  surfaceRenderer = r;
+  r.setSize(W, H);
+  r.setClearColor(0xffffff);
+  const centre = geo.boundingBox.getCenter(new THREE.Vector3());
+  const size = Math.max(geo.boundingBox.getSize(new THREE.Vector3()).length(), 1e-6);
+  const cam = new THREE.PerspectiveCamera(35, W / H, size / 100, size * 50);
+  cam.up.set(0, 0, 1);
+  cam.position.set(centre.x - 1.3 * size, centre.y, centre.z);  // upstream, looking along +x
+  const orbit = new OrbitControls(cam, r.domElement);
+  orbit.target.copy(centre);
+  orbit.update();
+  const render = () => r.render(scene3, cam);
+  orbit.addEventListener("change", render);
+  render();
+  r.domElement.dataset.surface = s.label;
   const wrap = document.createElement("div");
-  wrap.append(cv, Object.assign(document.createElement("div"), { className: "caption",
-    textContent: `pressure on the body seen from upstream, ${s.label}: ${num(lo)} (blue) to ${num(hi)} Pa (red); q = ${num(s.dynamic_pressure_pa)} Pa` }));
+  wrap.append(r.domElement, Object.assign(document.createElement("div"), { className: "caption",
+    textContent: `pressure on the body, ${s.label} (3-D, CFD axes, stream along +x; drag to turn): ${num(lo)} (blue) to ${num(hi)} Pa (red); q = ${num(s.dynamic_pressure_pa)} Pa` }));
   return wrap;
 }
 

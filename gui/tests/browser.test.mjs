@@ -401,14 +401,23 @@ try {
       const nx = u[1] * w[2] - u[2] * w[1];
       if (nx < 0) { up += p; nUp++; } else { down += p; nDown++; }
     }
+    // the 3-D view (WebGL, drawing buffer kept): copied to a 2-D canvas to read its pixels
     const cv = document.querySelector("#test-view canvas[data-surface]");
-    const d = cv.getContext("2d").getImageData(0, 0, cv.width, cv.height).data;
-    let drawn = 0;
-    for (let i = 0; i < d.length; i += 4) if (d[i] !== 255 || d[i + 1] !== 255 || d[i + 2] !== 255) drawn++;
-    return { up: up / nUp, down: down / nDown, drawn: drawn / (cv.width * cv.height), sampled: s.triangles - s.unsampled, triangles: s.triangles };
+    const copy = Object.assign(document.createElement("canvas"), { width: cv.width, height: cv.height });
+    const g = copy.getContext("2d");
+    g.drawImage(cv, 0, 0);
+    const d = g.getImageData(0, 0, copy.width, copy.height).data;
+    let drawn = 0, red = 0, blue = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      if (d[i] !== 255 || d[i + 1] !== 255 || d[i + 2] !== 255) drawn++;
+      if (d[i] > d[i + 2] + 60) red++;
+      if (d[i + 2] > d[i] + 60) blue++;
+    }
+    return { up: up / nUp, down: down / nDown, drawn: drawn / (copy.width * copy.height), red, blue,
+      sampled: s.triangles - s.unsampled, triangles: s.triangles };
   });
-  check(surface.sampled > 0.9 * surface.triangles && surface.drawn > 0.05,
-    `surface pressure drawn (${(100 * surface.drawn).toFixed(0)} % of the canvas, ${surface.sampled}/${surface.triangles} triangles sampled)`);
+  check(surface.sampled > 0.9 * surface.triangles && surface.drawn > 0.05 && surface.red > 0 && surface.blue > 0,
+    `surface pressure drawn in 3-D (${(100 * surface.drawn).toFixed(0)} % of the view, ${surface.red} red and ${surface.blue} blue pixels, ${surface.sampled}/${surface.triangles} triangles sampled)`);
   check(surface.up > surface.down, `windward mean pressure ${surface.up.toFixed(0)} Pa > leeward ${surface.down.toFixed(0)} Pa`);
   await page.evaluate(() => document.querySelector("#test-view canvas[data-slice]").scrollIntoView());
   await page.screenshot({ path: join(outDir, "gui_flow.png") });
