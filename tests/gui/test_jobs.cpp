@@ -379,6 +379,11 @@ TEST_F(GuiJobs, CancelStopsARunningAeroRunAndLeavesItResumable) {
 }
 
 TEST_F(GuiJobs, UnionExportJobReportsItsStepsAndCanBeCancelled) {
+#if defined(__SANITIZE_ADDRESS__)
+  // a manikin's whole CGAL union takes minutes under AddressSanitizer (exact arithmetic; over the
+  // test's 300 s): the Release suite runs this test, the sanitizer suite the registry tests
+  GTEST_SKIP() << "the union export job under AddressSanitizer (minutes); run in the Release suite";
+#endif
   start(false, 2);
   const std::string id = manikin();
   const json state = call("GET", "/api/manikins/" + id);
