@@ -91,16 +91,6 @@ void DirectForcing::apply(const Grid&, const ForcingStage& st, VelocityField& u,
   }
 }
 
-void impose_bodies(const SolidMask& mask, VelocityField& u) {
-  for (int d = 0; d < 3; ++d) {
-    const auto& fb = mask.face_body[static_cast<std::size_t>(d)];
-    for (int k = 0; k < mask.n[2]; ++k)
-      for (int j = 0; j < mask.n[1]; ++j)
-        for (int i = 0; i < mask.n[0]; ++i)
-          if (fb[mask.index(i, j, k)]) u[d](i, j, k) = 0.0;
-  }
-}
-
 void impose_bodies(const Block& block, const Grid& g, const std::vector<ImmersedBody>& bodies, const SolidMask& mask,
                    VelocityField& u) {
   const auto& o = block.offset;

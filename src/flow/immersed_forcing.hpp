@@ -91,11 +91,10 @@ class DirectForcing : public ForcingHook {
   std::vector<Eigen::Vector3d> frame_force_, frame_moment_;
 };
 
-// Set the velocity of every solid face to zero (the body's), e.g. on the initial field before the
-// first projection, so that the first step's loads carry no start-up impulse.
-void impose_bodies(const SolidMask& mask, VelocityField& u);
-// The same with each body's own velocity (spin × (x − x_ref); zero at rest), on the faces of the
-// block (u holds the block's cells; the mask is the whole grid's).
+// Set the velocity of every solid face of the block to its body's (zero at rest, spin × (x − x_ref)
+// when spinning), e.g. on the initial field, so that the first step's loads carry no start-up
+// impulse (u holds the block's cells; the mask is the whole grid's). Then refresh the halos
+// (FlowSolver::apply_boundaries).
 void impose_bodies(const Block& block, const Grid& grid, const std::vector<ImmersedBody>& bodies, const SolidMask& mask,
                    VelocityField& u);
 

@@ -72,7 +72,7 @@ TEST(ImmersedForcing, RemovesTheMomentumOfSolidFacesAndZeroesThem) {
         u[2](i, j, k) = 0.0;
       }
   VelocityField copy = u;
-  impose_bodies(mask, copy);
+  impose_bodies(Block::whole(g, {false, false, false}), g, bodies, mask, copy);
   std::vector<BodyLoad> loads(1);
   forcing.apply(g, ForcingStage{}, u, loads);
   for (int d = 0; d < 3; ++d)

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <random>
 #include <string>
 
@@ -49,6 +50,39 @@ double max_abs_velocity(const FlowSolver& s) {
   return m;
 }
 
+// A box of walls, periodic along z, turning at Ω = 2 rad/s about z with the fluid at rest in it
+// (n × n × n/2 cells on [−1, 1]² × [−0.5, 0.5]), and a ball of the radius at `centre` held by
+// direct forcing with the frame's load term and the Coriolis exemption of its solid faces.
+struct TurningTank {
+  std::unique_ptr<FlowSolver> solver;
+  std::vector<ImmersedBody> bodies;
+  SolidMask mask;
+};
+
+TurningTank turning_tank(int n, double radius, const Eigen::Vector3d& centre, int n_lat) {
+  BoundarySet bc;
+  for (int f = 0; f < 4; ++f) bc.faces[f].type = BoundaryType::wall;
+  bc.faces[4].type = bc.faces[5].type = BoundaryType::periodic;
+  bc.frame.rotation = {0, 0, 2.0};
+  SolverSettings st;
+  st.nu = 0.01;
+  TurningTank t;
+  t.solver = std::make_unique<FlowSolver>(
+      Grid({axis(n, -1, 1, false), axis(n, -1, 1, false), axis(n / 2, -0.5, 0.5, true)}), bc, st);
+  BodyPlacement at;
+  at.transform.translation = fast::Vec3<fast::frame::Cfd>(centre);
+  t.bodies = {place_body(
+      "ball", fast::mesh::uv_sphere<fast::frame::Body>(Eigen::Vector3d::Zero(), radius, n_lat, 2 * n_lat), at)};
+  const Grid& g = t.solver->grid();
+  t.mask = build_solid_mask(g, t.bodies);
+  auto forcing = std::make_unique<DirectForcing>(g, t.bodies, t.mask);
+  forcing->set_frame(g, bc.frame, bc.free_stream());
+  t.solver->set_forcing(std::move(forcing));
+  t.solver->set_frame_exempt_faces({t.mask.n, t.mask.face_body});
+  t.solver->project_initial();
+  return t;
+}
+
 }  // namespace
 
 // A closed box of walls turning with the frame, the fluid at rest in it (solid-body rotation of
@@ -83,22 +117,8 @@ TEST(RotatingFrame, FluidTurningWithTheFrameStaysAtRest) {
 // The same with a sphere on the axis of rotation, held by direct forcing: the fluid stays at rest
 // and the force on the sphere (the pressure ψ, symmetric about the axis) is zero to round-off.
 TEST(RotatingFrame, BodyOnTheAxisFeelsNoForce) {
-  BoundarySet bc;
-  for (int f = 0; f < 4; ++f) bc.faces[f].type = BoundaryType::wall;
-  bc.faces[4].type = bc.faces[5].type = BoundaryType::periodic;
-  bc.frame.rotation = {0, 0, 2.0};
-  SolverSettings st;
-  st.nu = 0.01;
-  Grid grid({axis(16, -1, 1, false), axis(16, -1, 1, false), axis(8, -0.5, 0.5, true)});
-  FlowSolver s(grid, bc, st);
-  std::vector<ImmersedBody> bodies{place_body(
-      "ball", fast::mesh::uv_sphere<fast::frame::Body>(Eigen::Vector3d::Zero(), 0.4, 12, 24), BodyPlacement{})};
-  const SolidMask mask = build_solid_mask(s.grid(), bodies);
-  auto forcing = std::make_unique<DirectForcing>(s.grid(), bodies, mask);
-  forcing->set_frame(s.grid(), bc.frame, bc.free_stream());
-  s.set_forcing(std::move(forcing));
-  s.set_frame_exempt_faces({mask.n, mask.face_body});
-  s.project_initial();
+  TurningTank t = turning_tank(16, 0.4, Eigen::Vector3d::Zero(), 12);
+  FlowSolver& s = *t.solver;
   for (int n = 0; n < 10; ++n) s.step(0.01);
   EXPECT_LT(max_abs_velocity(s), 1e-13);
   for (double f : s.last_loads()[0].momentum) EXPECT_LT(std::abs(f), 1e-12);
@@ -110,27 +130,15 @@ TEST(RotatingFrame, BodyOnTheAxisFeelsNoForce) {
 // (surface_loads, an independent evaluation), to round-off; and both are the buoyancy of a sphere
 // to the stair-step surface's resolution.
 TEST(RotatingFrame, OffAxisBodyFeelsTheCentrifugalBuoyancy) {
-  BoundarySet bc;
-  for (int f = 0; f < 4; ++f) bc.faces[f].type = BoundaryType::wall;
-  bc.faces[4].type = bc.faces[5].type = BoundaryType::periodic;
   const double omega = 2.0, a = 0.3;
-  bc.frame.rotation = {0, 0, omega};
-  SolverSettings st;
-  st.nu = 0.01;
-  FlowSolver s(Grid({axis(40, -1, 1, false), axis(40, -1, 1, false), axis(20, -0.5, 0.5, true)}), bc, st);
-  BodyPlacement at;
-  at.transform.translation = fast::Vec3<fast::frame::Cfd>(Eigen::Vector3d(0.45, 0.1, 0.0));
-  std::vector<ImmersedBody> bodies{
-      place_body("ball", fast::mesh::uv_sphere<fast::frame::Body>(Eigen::Vector3d::Zero(), a, 24, 48), at)};
-  const SolidMask mask = build_solid_mask(s.grid(), bodies);
-  auto forcing = std::make_unique<DirectForcing>(s.grid(), bodies, mask);
-  forcing->set_frame(s.grid(), bc.frame, bc.free_stream());
-  s.set_forcing(std::move(forcing));
-  s.set_frame_exempt_faces({mask.n, mask.face_body});
-  s.project_initial();
+  TurningTank t = turning_tank(40, a, Eigen::Vector3d(0.45, 0.1, 0.0), 24);
+  FlowSolver& s = *t.solver;
+  const auto& bodies = t.bodies;
+  const SolidMask& mask = t.mask;
   for (int n = 0; n < 3; ++n) s.step(0.01);
   EXPECT_LT(max_abs_velocity(s), 1e-13);
-  const auto surface = surface_loads(s.grid(), bodies, mask, s.state().u, s.state().p, st.nu, SurfaceStress::discrete);
+  const auto surface =
+      surface_loads(s.grid(), bodies, mask, s.state().u, s.state().p, s.settings().nu, SurfaceStress::discrete);
   const auto& load = s.last_loads()[0].momentum;
   const double buoyancy = 4.0 / 3.0 * M_PI * a * a * a * omega * omega;  // per unit distance from the axis
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(load[c], surface[0].pressure[c], 1e-12) << c;

@@ -62,7 +62,7 @@ Drag run_case(const ImmersedBody& body_in_unit_box, double l_ref, double frontal
   const BalancedDirectForcing* split = hook.get();
   s.set_forcing(std::move(hook));
   for (double& x : s.state().u[0].storage()) x = 1.0;
-  impose_bodies(mask, s.state().u);
+  impose_bodies(s.block(), s.grid(), bodies, mask, s.state().u);
   s.project_initial();
   Drag sum;
   int samples = 0;
