@@ -68,6 +68,10 @@ struct Block {
 
   // The whole grid as one block (one rank).
   static Block whole(const Grid& grid, std::array<bool, 3> periodic);
+  // ... with the periodic directions of the grid's axes.
+  static Block whole(const Grid& grid) {
+    return whole(grid, {grid.axes[0].periodic, grid.axes[1].periodic, grid.axes[2].periodic});
+  }
   // This rank's block of the x-pencil decomposition over all ranks of MPI_COMM_WORLD: x whole on
   // every rank, y split over pencils[0] ranks and z over pencils[1] (as evenly as the cells allow,
   // the first ranks taking one more). pencils = {0, 0}: chosen by choose_pencils(). Without MPI

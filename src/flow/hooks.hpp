@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "flow/block.hpp"
 #include "flow/field.hpp"
 #include "flow/grid.hpp"
 
@@ -24,9 +25,10 @@ class EddyViscosityModel {
  public:
   virtual ~EddyViscosityModel() = default;
   virtual std::string name() const = 0;
-  // Fill nu_t (m^2/s) on the interior cells from the velocity (whose ghosts are valid, boundary
-  // conditions applied). The solver fills nu_t's ghosts afterwards.
-  virtual void compute(const Grid& grid, const VelocityField& velocity, Field& nu_t) = 0;
+  // Fill nu_t (m^2/s) on the interior cells of this rank's block from the velocity (whose ghosts
+  // are valid, boundary conditions applied). The solver fills nu_t's ghosts afterwards. Collective
+  // over the block's ranks (a model may exchange halos and reduce).
+  virtual void compute(const Block& block, const VelocityField& velocity, Field& nu_t) = 0;
   // The model's coefficient in the last compute() (Vreman: c; dynamic: the global C), for the
   // history; NaN for a model without one.
   virtual double coefficient() const { return std::numeric_limits<double>::quiet_NaN(); }

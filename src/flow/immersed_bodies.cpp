@@ -61,9 +61,14 @@ std::size_t SolidMask::solid_cells() const {
   return s;
 }
 
-std::vector<std::uint8_t> SolidMask::solid_cells_mask() const {
-  std::vector<std::uint8_t> m(cell_body.size());
-  for (std::size_t c = 0; c < m.size(); ++c) m[c] = cell_body[c] ? 1 : 0;
+std::vector<std::uint8_t> SolidMask::solid_cells_mask(std::array<int, 3> offset, std::array<int, 3> local) const {
+  if (local == std::array<int, 3>{}) local = n, offset = {};
+  std::vector<std::uint8_t> m;
+  m.reserve(static_cast<std::size_t>(local[0]) * local[1] * local[2]);
+  for (int k = 0; k < local[2]; ++k)
+    for (int j = 0; j < local[1]; ++j)
+      for (int i = 0; i < local[0]; ++i)
+        m.push_back(cell_body[index(i + offset[0], j + offset[1], k + offset[2])] ? 1 : 0);
   return m;
 }
 

@@ -63,8 +63,10 @@ struct SolidMask {
   std::array<std::vector<std::uint8_t>, 3> face_body;  // per direction (cells): high-d face of each cell
   std::vector<std::size_t> solid_cells_per_body;       // (bodies)
   std::size_t solid_cells() const;
-  // 1 where solid, for VremanModel::set_solid_cells and the VTK output.
-  std::vector<std::uint8_t> solid_cells_mask() const;
+  // 1 where solid, for VremanModel::set_solid_cells and the VTK output: the cells of the box of
+  // `local` cells from global cell `offset` (a rank's block), index i + lx*(j + ly*k); all cells
+  // when `local` is zero.
+  std::vector<std::uint8_t> solid_cells_mask(std::array<int, 3> offset = {}, std::array<int, 3> local = {}) const;
   std::size_t index(int i, int j, int k) const {
     return static_cast<std::size_t>(i) +
            static_cast<std::size_t>(n[0]) *

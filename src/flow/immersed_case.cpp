@@ -164,7 +164,7 @@ ImmersedSetup setup_immersed(const ImmersedCase& c, FlowSolver& solver) {
   if (c.les.model != LesCase::Model::none) {
     auto model = std::make_unique<VremanModel>(c.les.vreman);
     model->set_viscosity(solver.settings().nu);  // the dynamic procedure (You & Moin) needs ν
-    if (!s.bodies.empty()) model->set_solid_cells(s.mask.solid_cells_mask());
+    if (!s.bodies.empty()) model->set_solid_cells(s.mask.solid_cells_mask(solver.block().offset, solver.block().local));
     model->set_frame_rotation(solver.boundaries().frame.rotation);
     s.les = model.get();
     solver.set_eddy_viscosity(std::move(model));

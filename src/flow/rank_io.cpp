@@ -3,6 +3,7 @@
 #include <mpi.h>
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "core/error.hpp"
@@ -100,20 +101,25 @@ std::vector<GlobalBox> boxes_on_root(const Communicator& c, const GlobalBox& min
   return boxes;
 }
 
-// The four state fields (u, v, w, p) of a solver.
-std::array<const Field*, 4> fields_of(const FlowSolver& s) {
+// The state fields of a solver: u, v, w, p, and ν_t where it has a subgrid model.
+std::vector<const Field*> fields_of(const FlowSolver& s) {
   const auto& st = s.state();
-  return {&st.u[0], &st.u[1], &st.u[2], &st.p};
+  std::vector<const Field*> f{&st.u[0], &st.u[1], &st.u[2], &st.p};
+  if (s.eddy_viscosity()) f.push_back(s.eddy_viscosity());
+  return f;
 }
-std::array<Field*, 4> fields_of(FlowSolver& s) {
+// The same fields to write into: the state's, and `nu_t` (a work field the caller restores) for ν_t.
+std::vector<Field*> fields_of(FlowSolver& s, Field* nu_t) {
   auto& st = s.state();
-  return {&st.u[0], &st.u[1], &st.u[2], &st.p};
+  std::vector<Field*> f{&st.u[0], &st.u[1], &st.u[2], &st.p};
+  if (nu_t) f.push_back(nu_t);
+  return f;
 }
 
-// Copy box `b` (global indices) of the four fields, shifted by -offset to the field's indices, to
-// or from `buf` starting at `at` (field slowest, then k, j, i fastest). Returns the new position.
+// Copy box `b` (global indices) of the fields, shifted by -offset to the field's indices, to or
+// from `buf` starting at `at` (field slowest, then k, j, i fastest). Returns the new position.
 template <bool Pack, class F>
-std::size_t copy_box(const std::array<F*, 4>& fields, const GlobalBox& b, const std::array<int, 3>& offset,
+std::size_t copy_box(const std::vector<F*>& fields, const GlobalBox& b, const std::array<int, 3>& offset,
                      std::vector<double>& buf, std::size_t at) {
   for (F* f : fields)
     for (int k = b.lo[2]; k < b.hi[2]; ++k)
@@ -125,6 +131,12 @@ std::size_t copy_box(const std::array<F*, 4>& fields, const GlobalBox& b, const 
             (*f)(i - offset[0], j - offset[1], k - offset[2]) = buf[at];
         }
   return at;
+}
+
+// RuntimeError unless that rank 0's whole-grid solver carries the same fields as the ranks'.
+void check_same_fields(const FlowSolver& s, const FlowSolver* whole) {
+  if (whole && (whole->eddy_viscosity() != nullptr) != (s.eddy_viscosity() != nullptr))
+    throw RuntimeError("flow: gather_state/scatter_state between a solver with and one without a subgrid model");
 }
 
 // Displacements of the per-rank counts (ints, as MPI wants them).
@@ -146,20 +158,26 @@ void gather_state(const FlowSolver& s, FlowSolver* whole) {
     mine.lo[d] = b.offset[d] - (b.domain_face[d][0] ? 1 : 0);
     mine.hi[d] = b.offset[d] + b.local[d] + (b.domain_face[d][1] ? 1 : 0);
   }
+  check_same_fields(s, whole);
   const std::vector<GlobalBox> boxes = boxes_on_root(c, mine);
-  std::vector<double> send(4 * static_cast<std::size_t>(mine.size()));
-  copy_box<true>(fields_of(s), mine, b.offset, send, 0);
+  const auto from = fields_of(s);
+  const long long nf = static_cast<long long>(from.size());
+  std::vector<double> send(static_cast<std::size_t>(nf * mine.size()));
+  copy_box<true>(from, mine, b.offset, send, 0);
   std::vector<int> counts;
-  for (const auto& bx : boxes) counts.push_back(static_cast<int>(4 * bx.size()));
+  for (const auto& bx : boxes) counts.push_back(static_cast<int>(nf * bx.size()));
   const std::vector<int> displ = displacements(counts);
   std::vector<double> recv(c.rank == 0 ? static_cast<std::size_t>(displ.back() + counts.back()) : 0);
   MPI_Gatherv(send.data(), static_cast<int>(send.size()), MPI_DOUBLE, recv.data(), counts.data(), displ.data(),
               MPI_DOUBLE, 0, c.comm);
   if (c.rank != 0) return;
-  const auto to = fields_of(*whole);
+  std::optional<Field> nu_t;
+  if (whole->eddy_viscosity()) nu_t.emplace(*whole->eddy_viscosity());
+  const auto to = fields_of(*whole, nu_t ? &*nu_t : nullptr);
   for (int r = 0; r < c.size; ++r)
     copy_box<false>(to, boxes[static_cast<std::size_t>(r)], {0, 0, 0}, recv,
                     static_cast<std::size_t>(displ[static_cast<std::size_t>(r)]));
+  if (nu_t) whole->restore_eddy_viscosity(*nu_t);
   auto& st = whole->state();
   st.step = s.state().step;
   st.time = s.state().time;
@@ -176,9 +194,14 @@ void scatter_state(const FlowSolver* whole, FlowSolver& s) {
     mine.lo[d] = b.offset[d] - 1;
     mine.hi[d] = b.offset[d] + b.local[d] + 1;
   }
+  check_same_fields(s, whole);
   const std::vector<GlobalBox> boxes = boxes_on_root(c, mine);
+  std::optional<Field> nu_t;
+  if (s.eddy_viscosity()) nu_t.emplace(b.local, 1);
+  const auto to = fields_of(s, nu_t ? &*nu_t : nullptr);
+  const long long nf = static_cast<long long>(to.size());
   std::vector<int> counts;
-  for (const auto& bx : boxes) counts.push_back(static_cast<int>(4 * bx.size()));
+  for (const auto& bx : boxes) counts.push_back(static_cast<int>(nf * bx.size()));
   const std::vector<int> displ = displacements(counts);
   std::vector<double> send(c.rank == 0 ? static_cast<std::size_t>(displ.back() + counts.back()) : 0);
   if (c.rank == 0) {
@@ -187,10 +210,11 @@ void scatter_state(const FlowSolver* whole, FlowSolver& s) {
       copy_box<true>(from, boxes[static_cast<std::size_t>(r)], {0, 0, 0}, send,
                      static_cast<std::size_t>(displ[static_cast<std::size_t>(r)]));
   }
-  std::vector<double> recv(4 * static_cast<std::size_t>(mine.size()));
+  std::vector<double> recv(static_cast<std::size_t>(nf * mine.size()));
   MPI_Scatterv(send.data(), counts.data(), displ.data(), MPI_DOUBLE, recv.data(), static_cast<int>(recv.size()),
                MPI_DOUBLE, 0, c.comm);
-  copy_box<false>(fields_of(s), mine, b.offset, recv, 0);
+  copy_box<false>(to, mine, b.offset, recv, 0);
+  if (nu_t) s.restore_eddy_viscosity(*nu_t);
   // step, time and Δt of rank 0's state
   std::int64_t step = c.rank == 0 ? whole->state().step : 0;
   double times[2] = {c.rank == 0 ? whole->state().time : 0.0, c.rank == 0 ? whole->state().dt : 0.0};

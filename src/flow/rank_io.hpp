@@ -6,8 +6,9 @@
 //                  decisions and wall clock broadcast to all, the stop flag agreed among all, and
 //                  work done on rank 0 alone whose fast::Error is rethrown on every rank (same
 //                  kind, same message), so that all ranks leave a run together.
-//   gather_state   the state of a distributed solver (velocity, pressure, step, time, Δt) copied
-//                  into a whole-grid solver on rank 0, in the global layout of one rank's arrays:
+//   gather_state   the state of a distributed solver (velocity, pressure, ν_t of a subgrid model,
+//                  step, time, Δt) copied into a whole-grid solver on rank 0 (which has a model
+//                  too, or neither has), in the global layout of one rank's arrays:
 //                  interior cells from their owner, the ghost layers of the six domain faces from
 //                  the ranks next to them (the regions tile the ghosted global array exactly).
 //   scatter_state  the inverse: every rank's block, ghosts included, from rank 0's whole-grid

@@ -25,6 +25,7 @@
 #include "flow/immersed_case.hpp"
 #include "flow/probes.hpp"
 #include "flow/rank_io.hpp"
+#include "flow/sgs_models.hpp"
 #include "flow/sgs_output_fields.hpp"
 #include "flow/vtk_writer.hpp"
 
@@ -326,11 +327,6 @@ void check_several_ranks(const FlowCase& c, int ranks) {
   const std::string why = fmt::format(" on {} MPI ranks (they run on one rank so far)", ranks);
   if (c.immersed.forces.surface_check)
     throw InputError(ErrorContext{.key = "forces.surface_check", .value = "true", .expected = "false" + why});
-  if (c.immersed.les.model != LesCase::Model::none)
-    throw InputError(
-        ErrorContext{.key = "les.model",
-                     .value = c.immersed.les.model == LesCase::Model::vreman ? "\"vreman\"" : "\"dynamic-vreman\"",
-                     .expected = "\"none\"" + why});
   if (c.statistics.enabled) throw InputError(ErrorContext{.key = "statistics", .expected = "no [statistics]" + why});
 }
 
@@ -363,6 +359,9 @@ RunResult run_flow_case(const RunOptions& opt) {
     SolverSettings one = c.solver;
     one.single_rank = true;
     whole = std::make_unique<FlowSolver>(c.grid, c.boundaries, one);
+    // it never steps; a model gives it the ν_t field that the outputs and checkpoints carry
+    if (c.immersed.les.model != LesCase::Model::none)
+      whole->set_eddy_viscosity(std::make_unique<VremanModel>(c.immersed.les.vreman));
   }
   const FlowSolver& io = whole ? *whole : solver;  // what rank 0 writes
   auto gather = [&] {

@@ -20,27 +20,35 @@
 // Test filter: the tensor product of the three-point filter (1/4, 1/2, 1/4) in index space (width
 // ratio r = 2 on a uniform grid), wrapped on periodic axes and truncated (weights renormalized) at the
 // other domain edges; solid cells are filtered like fluid ones (their velocity is the body's) but left
-// out of the averages. It is evaluated plane by plane (three x–y planes of the 11 filtered quantities
-// at a time), so the extra memory is O(nx ny), not O(cells).
+// out of the averages. On a block of a decomposition (flow/block.hpp) the 11 filtered quantities are
+// first evaluated on the block's cells, their halos exchanged (the neighbours' cells, or the
+// periodic image on one rank), then filtered x, y, z with the filter reaching across every block face
+// that is not a bounded domain face; the sums go through the block's Reducer. Memory: the 11
+// quantities on the ghosted block (88 B per cell) and three x–y planes.
 //
-// Input: per cell (i, j, k) the cell-centred gradient α_ij = ∂u_j/∂x_i (1/s), either from a plain
-// array (index i + nx*(j + ny*k)) or from a callback (e.g. computed on the fly from a staggered field).
+// Input: per interior cell (i, j, k) of the block the cell-centred gradient α_ij = ∂u_j/∂x_i (1/s),
+// either from a plain array (index i + nx*(j + ny*k)) or from a callback (e.g. computed on the fly
+// from a staggered field).
 
 #include <array>
 #include <cstdint>
 #include <functional>
 #include <span>
+#include <vector>
 
+#include "flow/block.hpp"
+#include "flow/field.hpp"
 #include "flow/sgs_vreman.hpp"
 
 namespace fast::flow {
 
 struct DynamicVremanInput {
-  std::size_t nx = 0, ny = 0, nz = 0;
-  std::span<const double> dx, dy, dz;   // m, cell widths (sizes nx, ny, nz)
-  std::array<bool, 3> periodic{};       // per axis
-  std::span<const std::uint8_t> fluid;  // 1 = fluid (averaged); empty: every cell
-  std::function<GradientTensor(std::size_t i, std::size_t j, std::size_t k)> sample;  // α of a cell, 1/s
+  // this rank's cells (local counts, periodicity, domain faces, neighbours, reducer; the metrics
+  // are not read)
+  Block block;
+  std::span<const double> dx, dy, dz;   // m, widths of the block's cells (sizes local[0], [1], [2])
+  std::span<const std::uint8_t> fluid;  // 1 = fluid (averaged), index i + nx*(j + ny*k); empty: every cell
+  std::function<GradientTensor(int i, int j, int k)> sample;  // α of an interior cell of the block, 1/s
 };
 
 struct DynamicVremanOptions {
@@ -56,10 +64,13 @@ struct DynamicVremanResult {
   bool clipped = false;
 };
 
+// Collective over the block's ranks (the same C on every rank). `work`: the 11 ghosted fields,
+// kept by the caller between calls (resized here); null: allocated for this call.
 DynamicVremanResult dynamic_vreman_coefficient(const DynamicVremanInput& input,
-                                               const DynamicVremanOptions& options = {});
+                                               const DynamicVremanOptions& options = {},
+                                               std::vector<Field>* work = nullptr);
 
-// Convenience: the input from a plain cell array of gradients.
+// Convenience: the input of the whole grid on one rank from a plain cell array of gradients.
 DynamicVremanInput dynamic_vreman_input(const CellGradients& g, std::array<bool, 3> periodic,
                                         std::span<const std::uint8_t> fluid = {});
 

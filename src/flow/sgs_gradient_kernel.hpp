@@ -1,40 +1,43 @@
 #pragma once
-// Cell-centred velocity gradients of the staggered field for the whole grid at once — the fast path
-// behind the subgrid models (sgs_models.hpp), which evaluate them three times per time step.
+// Cell-centred velocity gradients of the staggered field over this rank's block at once — the fast
+// path behind the subgrid models (sgs_models.hpp), which evaluate them three times per time step.
 //
 // Same discrete gradient as the point function cell_gradient() (sgs_models.hpp), which stays the
 // reference for tests and the visualization fields:
 //   ∂u_d/∂x_d  = (u_d(c) − u_d(c − e_d)) / w_d     (difference across the cell; face −1 wraps to
-//                n−1 on a periodic axis)
+//                n−1 on a periodic axis of one rank, is the neighbour's face on a split one)
 //   ∂u_j/∂x_i  = (ū_j(hi) − ū_j(lo)) / (x_hi − x_lo), ū_j the cell-centred u_j, hi/lo the
-//                neighbouring cells along i — wrapped on a periodic axis, the cell itself at a
-//                non-periodic domain edge (one-sided), and 0 on an axis of one cell.
-// The work is split into two kernels over k-planes: (1) the cell-centred velocities into three
-// nx·ny·nz arrays (24 B per cell, held by the kernel object), (2) the tensor of any cell from them
-// and the faces, with the neighbour indices and inverse distances of every axis precomputed from
-// the grid once (its speed against cell_gradient(): docs/performance.md).
+//                neighbouring cells along i — the periodic image or another block's cell across a
+//                block face, the cell itself at a bounded domain face (one-sided), and 0 on an
+//                axis of one cell.
+// The work is split into two kernels: (1) the cell-centred velocities into three ghosted fields of
+// the block (24 B per cell) whose halos are then exchanged (exchange_halos: periodic copies on one
+// rank, neighbour messages on many; collective), (2) the tensor of any interior cell from them and
+// the faces, with the neighbour steps and inverse distances of every axis precomputed from the
+// block once (its speed against cell_gradient(): docs/performance.md).
 
 #include <array>
 #include <cstddef>
 #include <vector>
 
+#include "flow/block.hpp"
 #include "flow/field.hpp"
-#include "flow/grid.hpp"
 #include "flow/sgs_vreman.hpp"
 
 namespace fast::flow {
 
 class CellGradientKernel {
  public:
-  // Neighbour tables of `grid` (its cell counts and periodicity; the grid is not kept).
-  explicit CellGradientKernel(const Grid& grid);
+  // Neighbour tables of `block` (its cells, periodicity, neighbours and metrics; the block is not kept).
+  explicit CellGradientKernel(const Block& block);
 
-  // Kernel 1: the cell-centred velocities of `u` (m/s) of every interior cell (OpenMP over k-planes
-  // when `parallel`); call it whenever `u` changed, before gradient().
-  void load(const Grid& grid, const VelocityField& u, bool parallel = true);
+  // Kernel 1: the cell-centred velocities of `u` (m/s, ghosts valid) of every interior cell (OpenMP
+  // over k-planes when `parallel`), then their halos; call it whenever `u` changed, before
+  // gradient(). Collective over the block's ranks.
+  void load(const Block& block, const VelocityField& u, bool parallel = true);
 
-  // Kernel 2: α_ij = ∂u_j/∂x_i at interior cell (i, j, k) (1/s), from the faces of `u` and the centre
-  // velocities of the last load(u).
+  // Kernel 2: α_ij = ∂u_j/∂x_i at interior cell (i, j, k) of the block (1/s), from the faces of `u`
+  // and the centre velocities of the last load(u).
   GradientTensor gradient(const VelocityField& u, int i, int j, int k) const {
     GradientTensor a;
     const int ii[3] = {i, j, k};
@@ -44,14 +47,14 @@ class CellGradientKernel {
       lo[d] = low_face_[d][static_cast<std::size_t>(ii[d])];
       a[d][d] = (u[d](i, j, k) - u[d](lo[0], lo[1], lo[2])) * inv_width_[d][static_cast<std::size_t>(ii[d])];
     }
-    const std::size_t c = cell(i, j, k);
+    const std::ptrdiff_t c = centre_[0].view().offset(i, j, k);
     for (int di = 0; di < 3; ++di) {
       const std::size_t p = static_cast<std::size_t>(ii[di]);
       const std::ptrdiff_t hi = hi_step_[di][p], lo = lo_step_[di][p];
       const double inv = inv_dist_[di][p];
       for (int dj = 0; dj < 3; ++dj) {
         if (dj == di) continue;
-        const double* uc = centre_[dj].data();
+        const double* uc = centre_[dj].view().p;
         a[di][dj] = (uc[c + hi] - uc[c + lo]) * inv;
       }
     }
@@ -69,24 +72,17 @@ class CellGradientKernel {
       for (double x : row) has_offset_ = has_offset_ || x != 0.0;
   }
 
-  // Whether the tables were built for a grid of this shape.
-  bool fits(const Grid& g) const {
-    return nx_ == static_cast<std::size_t>(g.n(0)) && ny_ == static_cast<std::size_t>(g.n(1)) &&
-           nz_ == static_cast<std::size_t>(g.n(2));
-  }
-
-  std::size_t cell(int i, int j, int k) const {
-    return static_cast<std::size_t>(i) + nx_ * (static_cast<std::size_t>(j) + ny_ * static_cast<std::size_t>(k));
-  }
+  // Whether the tables were built for a block of this shape and place.
+  bool fits(const Block& b) const { return local_ == b.local && offset_cells_ == b.offset; }
 
  private:
-  std::size_t nx_ = 0, ny_ = 0, nz_ = 0;
+  std::array<int, 3> local_{}, offset_cells_{};
   std::array<std::vector<int>, 3> low_face_;            // per axis and cell: index of the low face (−1 or n−1 at 0)
   std::array<std::vector<double>, 3> inv_width_;        // 1 / w, 1/m
-  std::array<std::vector<std::ptrdiff_t>, 3> lo_step_;  // flat-index offset to the lower neighbour cell
+  std::array<std::vector<std::ptrdiff_t>, 3> lo_step_;  // index offset in centre_ to the lower neighbour cell
   std::array<std::vector<std::ptrdiff_t>, 3> hi_step_;  // ... to the upper one
   std::array<std::vector<double>, 3> inv_dist_;         // 1 / (x_hi − x_lo), 0 on an axis of one cell
-  std::array<std::vector<double>, 3> centre_;           // cell-centred u, v, w (nx·ny·nz each), m/s
+  std::array<Field, 3> centre_;                         // cell-centred u, v, w (one ghost layer), m/s
   GradientTensor offset_{};
   bool has_offset_ = false;
 };

@@ -69,24 +69,25 @@ VremanModel::VremanModel(VremanSettings s) : settings_(s), coefficient_(s.consta
                                                         s.constant, s.test_filter_ratio, s.update_every)});
 }
 
-void VremanModel::compute(const Grid& g, const VelocityField& u, Field& nu_t) {
-  const int nx = g.n(0), ny = g.n(1), nz = g.n(2);
-  const std::size_t cells = static_cast<std::size_t>(nx) * ny * nz;
+void VremanModel::compute(const Block& b, const VelocityField& u, Field& nu_t) {
+  const int nx = b.local[0], ny = b.local[1], nz = b.local[2];
+  const auto cells = static_cast<std::size_t>(b.cells());
   if (!solid_.empty() && solid_.size() != cells)
     throw InputError(ErrorContext{
         .key = "solid mask", .value = std::to_string(solid_.size()), .expected = fmt::format("{} cells", cells)});
   const bool update = settings_.dynamic && calls_ % settings_.update_every == 0;
   if (!settings_.dynamic) coefficient_ = settings_.constant;
-  // the cell-centred velocities, unless neither the dynamic procedure nor ν_t needs them (C = 0)
-  if (!gradients_ || !gradients_->fits(g)) {
-    gradients_.emplace(g);
+  // the cell-centred velocities, unless neither the dynamic procedure nor ν_t needs them (C = 0;
+  // the same decision on every rank, since C is global)
+  if (!gradients_ || !gradients_->fits(b)) {
+    gradients_.emplace(b);
     gradients_->set_offset(frame_gradient_);
   }
-  if (update || coefficient_ != 0.0) gradients_->load(g, u, parallel_worth(static_cast<long long>(cells)));
+  if (update || coefficient_ != 0.0) gradients_->load(b, u, parallel_worth(static_cast<long long>(cells)));
   const CellGradientKernel& grad = *gradients_;
-  const double* wx = g.metrics[0].w();
-  const double* wy = g.metrics[1].w();
-  const double* wz = g.metrics[2].w();
+  const double* wx = b.metrics[0].w();
+  const double* wy = b.metrics[1].w();
+  const double* wz = b.metrics[2].w();
 
   // 1. the coefficient: fixed, or the dynamic global one every `update_every` calls
   if (update) {
@@ -95,16 +96,15 @@ void VremanModel::compute(const Grid& g, const VelocityField& u, Field& nu_t) {
       for (std::size_t c = 0; c < solid_.size(); ++c) fluid_[c] = solid_[c] ? 0 : 1;
     }
     DynamicVremanInput in;
-    in.nx = static_cast<std::size_t>(nx), in.ny = static_cast<std::size_t>(ny), in.nz = static_cast<std::size_t>(nz);
-    in.dx = {wx, in.nx}, in.dy = {wy, in.ny}, in.dz = {wz, in.nz};
-    in.periodic = {g.axes[0].periodic, g.axes[1].periodic, g.axes[2].periodic};
+    in.block = b;
+    in.dx = {wx, static_cast<std::size_t>(nx)}, in.dy = {wy, static_cast<std::size_t>(ny)},
+    in.dz = {wz, static_cast<std::size_t>(nz)};
     in.fluid = fluid_;
-    in.sample = [&](std::size_t i, std::size_t j, std::size_t k) {
-      return grad.gradient(u, static_cast<int>(i), static_cast<int>(j), static_cast<int>(k));
-    };
+    in.sample = [&](int i, int j, int k) { return grad.gradient(u, i, j, k); };
     if (!(viscosity_ > 0))
       throw RuntimeError("dynamic Vreman model: the molecular viscosity was not set (VremanModel::set_viscosity)");
-    last_ = dynamic_vreman_coefficient(in, DynamicVremanOptions{viscosity_, settings_.test_filter_ratio});
+    last_ =
+        dynamic_vreman_coefficient(in, DynamicVremanOptions{viscosity_, settings_.test_filter_ratio}, &dynamic_work_);
     coefficient_ = last_.coefficient;
   }
   ++calls_;

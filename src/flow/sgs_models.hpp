@@ -4,7 +4,9 @@
 //                 global coefficient of You & Moin (sgs_dynamic_vreman.hpp) recomputed every
 //                 `update_every` calls (3 = once per RK3 step);
 //   ν_t = 0 in solid cells (set_solid_cells, from the immersed-body masks) and those cells are left out
-//   of the dynamic average. "No model" (DNS) is simply no EddyViscosityModel at all.
+//   of the dynamic average. Both run on a rank's block (flow/block.hpp): the gradient kernel and the
+//   dynamic procedure exchange halos and reduce over the block's ranks. "No model" (DNS) is simply no
+//   EddyViscosityModel at all.
 // The cell-centred gradient of the staggered velocity, cell_gradient(), is also what the swirl
 // strength and Q-criterion outputs use:
 //   ∂u_d/∂x_d  = (u_d(c) − u_d(c − e_d)) / w_d              (exact difference across the cell)
@@ -47,7 +49,7 @@ class VremanModel : public EddyViscosityModel {
   std::string name() const override { return settings_.dynamic ? "dynamic-vreman" : "vreman"; }
   // The molecular kinematic viscosity ν (m²/s) the dynamic procedure needs (You & Moin's C ∝ ν).
   void set_viscosity(double nu) { viscosity_ = nu; }
-  // Solid cells (1) of the interior, index i + nx*(j + ny*k); empty: all fluid.
+  // Solid cells (1) of the block's interior, index i + nx*(j + ny*k) in local indices; empty: all fluid.
   void set_solid_cells(std::vector<std::uint8_t> solid) { solid_ = std::move(solid); }
   // In a frame turning at Ω (rad/s; flow/rotating_frame.hpp): the model sees the gradient of the
   // inertial frame, ∇u + W(Ω).
@@ -55,7 +57,7 @@ class VremanModel : public EddyViscosityModel {
     frame_gradient_ = frame_gradient(omega);
     if (gradients_) gradients_->set_offset(frame_gradient_);
   }
-  void compute(const Grid& grid, const VelocityField& velocity, Field& nu_t) override;
+  void compute(const Block& block, const VelocityField& velocity, Field& nu_t) override;
   // The coefficient used by the last compute() and, when dynamic, the last procedure's result.
   double coefficient() const override { return coefficient_; }
   const DynamicVremanResult& last_dynamic() const { return last_; }
@@ -68,7 +70,8 @@ class VremanModel : public EddyViscosityModel {
   double viscosity_ = 0;
   DynamicVremanResult last_{};
   long long calls_ = 0;
-  std::optional<CellGradientKernel> gradients_;  // built for the grid of the first compute()
+  std::optional<CellGradientKernel> gradients_;  // built for the block of the first compute()
+  std::vector<Field> dynamic_work_;              // dynamic: the procedure's 11 ghosted fields
   GradientTensor frame_gradient_{};              // W of the frame's rotation (zero: inertial)
 };
 

@@ -73,11 +73,6 @@ void FlowSolver::correct_from_flat(std::span<const double> phi, double scale) {
 FlowSolver::~FlowSolver() = default;
 
 void FlowSolver::set_eddy_viscosity(std::unique_ptr<EddyViscosityModel> model) {
-  if (model && block_.reducer.ranks() > 1)
-    throw InputError(
-        ErrorContext{.key = "les.model",
-                     .value = model->name(),
-                     .expected = "\"none\" on several MPI ranks (the subgrid models run on one rank so far)"});
   nu_model_ = std::move(model);
   if (nu_model_) {
     nu_eff_ = Field(block_.local, 1, settings_.nu);
@@ -110,7 +105,7 @@ void FlowSolver::set_frame_exempt_faces(const FrameExemptFaces& faces) {
 }
 
 void FlowSolver::fill_viscosity() {
-  nu_model_->compute(grid_, state_.u, nu_t_);
+  nu_model_->compute(block_, state_.u, nu_t_);
   fill_effective_viscosity();
 }
 

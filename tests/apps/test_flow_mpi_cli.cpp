@@ -298,6 +298,36 @@ TEST(FlowMpiCli, ChannelOn124RanksEqualsOneRank) {
   expect_same_on_1_2_4_ranks("channel", channel, {"wall"}, false);
 }
 
+// The channel as an LES with the dynamic Vreman model: the global coefficient (in the history) and
+// ν_t (in the checkpoint's fields) reduced over the blocks; a checkpoint of 2 ranks restarts on 1
+// rank to round-off and on 2 bit for bit, ν_t carried through rank 0's whole-grid copy.
+TEST(FlowMpiCli, DynamicVremanChannelOn124RanksEqualsOneRankAndRestarts) {
+  const std::string les = std::string(channel) + "\n[les]\nmodel = \"dynamic-vreman\"\n";
+  expect_same_on_1_2_4_ranks("les", les.c_str(), {"wall"}, false);
+  const fs::path dir = fresh_dir("les-restart");
+  write_case(dir, les);
+  ASSERT_EQ(run_flow(dir, 1, "-o whole1").code, 0);
+  ASSERT_EQ(run_flow(dir, 2, "-o whole2").code, 0);
+  ASSERT_EQ(run_flow(dir, 2, "-o half2 --set time.max_steps=10").code, 0);
+  const Csv history = read_csv(dir / "whole1" / "history.csv");
+  const auto column = std::find(history.columns.begin(), history.columns.end(), "sgs_coefficient");
+  ASSERT_NE(column, history.columns.end());
+  EXPECT_GT(history.rows.back()[static_cast<std::size_t>(column - history.columns.begin())], 0.0);
+  for (int ranks : {1, 2}) {
+    const std::string out = "half2_on" + std::to_string(ranks);
+    SCOPED_TRACE(out);
+    fs::copy(dir / "half2", dir / out, fs::copy_options::recursive);
+    const auto r = run_flow(dir, ranks, "-o " + out + " --restart");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.err.find("holds no eddy viscosity"), std::string::npos) << r.err;
+    expect_states_close(dir / out / "checkpoint.bin", dir / "whole1" / "checkpoint.bin");
+    expect_tables_close(dir / out / "history.csv", dir / "whole1" / "history.csv");
+  }
+  EXPECT_EQ(slurp(dir / "half2_on2" / "checkpoint.bin"), slurp(dir / "whole2" / "checkpoint.bin"))
+      << "a restart on the ranks that wrote the checkpoint is not bitwise";
+  fs::remove_all(dir);
+}
+
 // Checkpoint after 10 steps on 2 ranks, restart to step 20 on 1 and on 4 ranks; checkpoint on 1
 // rank, restart on 2: every final state is the uninterrupted one-rank run's to round-off, and a
 // restart on the 2 ranks that wrote the checkpoint is the uninterrupted 2-rank run bit for bit.
@@ -431,9 +461,8 @@ TEST(FlowMpiCli, BadInputOnSeveralRanksIsOneLineAndWritesNothing) {
   for (const Bad& bad :
        {Bad{"--set grid.x.colls=3", "grid.x.colls", 2},
         Bad{"--set forces.surface_check=true", "forces.surface_check", 2, sphere},
-        Bad{"--set les.model=\\\"vreman\\\"", "les.model", 2}, Bad{"--set statistics.every=2", "statistics", 2},
-        Bad{"--ranks-layout 3x1", "parallel.pencils", 2}, Bad{"--ranks-layout 2by1", "--ranks-layout", 2},
-        Bad{"--restart", "--restart", 2}}) {
+        Bad{"--set statistics.every=2", "statistics", 2}, Bad{"--ranks-layout 3x1", "parallel.pencils", 2},
+        Bad{"--ranks-layout 2by1", "--ranks-layout", 2}, Bad{"--restart", "--restart", 2}}) {
     SCOPED_TRACE(bad.args);
     for (int rank : {0, 1}) fs::remove(dir / ("rc." + std::to_string(rank)));
     const auto r = run_cli(dir,

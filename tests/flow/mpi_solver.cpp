@@ -2,7 +2,8 @@
 // same process (SolverSettings::single_rank): after 20 adaptive steps every velocity face and
 // pressure cell agrees to round-off, and so do Δt, the kinetic energy and the divergence. Cases:
 // the 3-D Taylor–Green vortex (periodic), a lid-driven cavity (walls, periodic span), and a grid
-// stretched in all three directions with inflow, convective outflow, free-slip and wall faces.
+// stretched in all three directions with inflow, convective outflow, free-slip and wall faces;
+// immersed bodies and the subgrid models on blocks.
 #include <gtest/gtest.h>
 #include <mpi.h>
 
@@ -14,6 +15,7 @@
 #include "core/error.hpp"
 #include "flow/case.hpp"
 #include "flow/immersed_forcing.hpp"
+#include "flow/sgs_models.hpp"
 #include "flow/solver.hpp"
 #include "mesh/primitives.hpp"
 #include "stretched_axis.hpp"
@@ -230,15 +232,93 @@ TEST(MpiSolver, BytesPerStepMatchTheTrafficModel) {
   EXPECT_EQ(halo, 31 * per_field) << "rank " << b.reducer.rank();
 }
 
-TEST(MpiSolver, SubgridModelsAndBodiesAreRefusedOnSeveralRanks) {
-  int size = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &size);
-  if (size == 1) GTEST_SKIP() << "one rank: nothing to refuse";
-  BoundarySet bc;
-  FlowSolver s(Grid({uniform(4, 1, true), uniform(4, 1, true), uniform(4, 1, true)}), bc, SolverSettings{});
-  struct Model : EddyViscosityModel {
-    std::string name() const override { return "test-model"; }
-    void compute(const Grid&, const VelocityField&, Field&) override {}
+// The subgrid models on blocks: a channel between walls (periodic x and z, stretched across) with
+// the fixed and the dynamic Vreman model, and the sphere spanning every block with both (ν_t = 0
+// in its solid cells, which the dynamic procedure leaves out of its global average). ν_t of every cell and the dynamic
+// coefficient are the whole grid's.
+TEST(MpiSolver, SubgridModelsMatchTheWholeGrid) {
+  struct Run {
+    std::string name;
+    bool dynamic, body;
   };
-  EXPECT_THROW(s.set_eddy_viscosity(std::make_unique<Model>()), fast::InputError);
+  for (const Run& run : {Run{"vreman channel", false, false}, Run{"dynamic channel", true, false},
+                         Run{"vreman sphere", false, true}, Run{"dynamic sphere", true, true}}) {
+    SCOPED_TRACE(run.name);
+    BoundarySet bc;
+    Grid g({uniform(12, 4.0, true), stretched_axis(10, 0.0, 1.1), uniform(8, 2.0, true)});
+    if (run.body) {
+      for (auto& f : bc.faces) f = {BoundaryType::inflow, {1.0, 0.0, 0.0}};
+      bc.faces[1] = {BoundaryType::outflow, {}};
+      g = Grid({uniform(24, 3.0, false), uniform(16, 2.0, false), uniform(16, 2.0, false)});
+    } else {
+      bc.faces[2].type = bc.faces[3].type = BoundaryType::wall;
+      for (int f : {0, 1, 4, 5}) bc.faces[f].type = BoundaryType::periodic;
+    }
+    SolverSettings st;
+    st.nu = 0.002;
+    st.body_force = {run.body ? 0.0 : 0.05, 0.0, 0.0};
+    SolverSettings whole = st;
+    whole.single_rank = true;
+    FlowSolver s(g, bc, st), ref(g, bc, whole);
+    fast::flow::BodyPlacement at;
+    at.transform.translation = fast::Vec3<fast::frame::Cfd>(Eigen::Vector3d(1.0, 1.0, 1.0));
+    const std::vector<ImmersedBody> bodies{
+        place_body("ball", fast::mesh::uv_sphere<fast::frame::Body>(Eigen::Vector3d::Zero(), 0.4, 16, 32), at)};
+    const SolidMask mask = run.body ? build_solid_mask(g, bodies) : SolidMask{};
+    std::vector<const VremanModel*> models;
+    for (FlowSolver* x : {&s, &ref}) {
+      auto model = std::make_unique<VremanModel>(VremanSettings{.dynamic = run.dynamic});
+      model->set_viscosity(st.nu);
+      const Block& b = x->block();
+      if (run.body) {
+        model->set_solid_cells(mask.solid_cells_mask(b.offset, b.local));
+        x->set_forcing(std::make_unique<DirectForcing>(g, bodies, mask, &b));
+      }
+      models.push_back(model.get());
+      x->set_eddy_viscosity(std::move(model));
+      // a sheared start with a perturbation that is not a linear field (its gradient varies)
+      set_initial(*x, [&](int c, double px, double py, double pz) {
+        if (run.body)
+          return bc.far_field({px, py, pz})[c] +
+                 0.3 * std::sin(4.1 * px + c) * std::sin(3.7 * py) * std::cos(4.3 * pz - c);
+        const double shear = c == 0 ? py * (2 - py) : 0.0;
+        return shear + 0.2 * std::sin(1.7 * px + c) * std::sin(2.3 * py) * std::cos(3.1 * pz - c);
+      });
+      if (run.body) {
+        impose_bodies(b, g, bodies, mask, x->state().u);
+        x->apply_boundaries();
+      }
+    }
+    // Round-off, for the dynamic procedure around the sphere, is 1e-10: there the denominator
+    // ⟨(Π^g S̄:S̄)~ − Π^t S̃:S̃⟩ changes by 1.5e-10 (relative) when u changes by 1e-15 on one rank
+    // (Π = sqrt(B_β / α:α) at cells where B_β is a difference of nearly equal products), and the
+    // pencil and the one-rank pressure solvers differ by that much.
+    const double tol = run.name == "dynamic sphere" ? 1e-9 : 1e-12;
+    for (int n = 0; n < 20; ++n) {
+      const double dt = ref.next_dt();
+      EXPECT_NEAR(s.next_dt(), dt, tol * dt) << "step " << n;
+      s.step(dt);
+      ref.step(dt);
+    }
+    EXPECT_LT(mismatch(s, ref), tol) << s.block().reducer.ranks() << " ranks";
+    const Block& b = s.block();
+    double diff = 0, scale = 0;
+    for (int k = 0; k < b.n(2); ++k)
+      for (int j = 0; j < b.n(1); ++j)
+        for (int i = 0; i < b.n(0); ++i) {
+          const double r = (*ref.eddy_viscosity())(b.offset[0] + i, b.offset[1] + j, b.offset[2] + k);
+          scale = std::max(scale, r);
+          diff = std::max(diff, std::abs((*s.eddy_viscosity())(i, j, k) - r));
+        }
+    EXPECT_LE(b.reducer.max(diff), tol * b.reducer.max(scale));
+    EXPECT_NEAR(models[0]->coefficient(), models[1]->coefficient(), tol * models[1]->coefficient());
+    if (run.dynamic) {  // the unclipped value too (around the sphere it comes out negative: C = 0)
+      const double raw = models[1]->last_dynamic().raw;
+      EXPECT_NEAR(models[0]->last_dynamic().raw, raw, tol * std::abs(raw));
+      EXPECT_NE(raw, 0.0);
+    }
+    if (run.name != "dynamic sphere") {
+      EXPECT_GT(b.reducer.max(scale), 0.0);  // the model is at work
+    }
+  }
 }

@@ -279,9 +279,9 @@ TEST(RotatingFrame, EddyViscosityDoesNotDependOnTheFrame) {
   rotating.set_frame_rotation(omega);
   still.set_frame_rotation(omega);
   Field nu_r({8, 8, 8}, 1), nu_i({8, 8, 8}, 1), nu_s({8, 8, 8}, 1);
-  rotating.compute(g, u_rel, nu_r);
-  inertial.compute(g, u_abs, nu_i);
-  still.compute(g, u_still, nu_s);
+  rotating.compute(Block::whole(g), u_rel, nu_r);
+  inertial.compute(Block::whole(g), u_abs, nu_i);
+  still.compute(Block::whole(g), u_still, nu_s);
   // interior cells (the linear Ω × r is not periodic: the wrapped neighbours of edge cells differ)
   for (int k = 1; k < 7; ++k)
     for (int j = 1; j < 7; ++j)

@@ -26,9 +26,10 @@ void expect_kernel_matches_point_function(const std::array<int, 3> n, const std:
     for (int k = -1; k <= n[2]; ++k)
       for (int j = -1; j <= n[1]; ++j)
         for (int i = -1; i <= n[0]; ++i) u[d](i, j, k) = value(rng);
-  CellGradientKernel kernel(g);
-  ASSERT_TRUE(kernel.fits(g));
-  kernel.load(g, u);
+  const Block b = Block::whole(g);
+  CellGradientKernel kernel(b);
+  ASSERT_TRUE(kernel.fits(b));
+  kernel.load(b, u);
   for (int k = 0; k < n[2]; ++k)
     for (int j = 0; j < n[1]; ++j)
       for (int i = 0; i < n[0]; ++i) {
@@ -55,17 +56,18 @@ TEST(SgsGradientKernel, AxisOfOneCellHasNoDerivativeAlongIt) {
   for (int d = 0; d < 3; ++d)
     for (int j = -1; j <= 5; ++j)
       for (int i = -1; i <= 6; ++i) u[d](i, j, 0) = 0.3 * i - 0.7 * j + d;
-  CellGradientKernel kernel(g);
-  kernel.load(g, u);
+  const Block b = Block::whole(g);
+  CellGradientKernel kernel(b);
+  kernel.load(b, u);
   for (std::size_t q = 0; q < 2; ++q) EXPECT_EQ(kernel.gradient(u, 3, 2, 0)[2][q], 0.0) << q;
 }
 
 TEST(SgsGradientKernel, FitsOnlyItsGridShape) {
   const Grid a({stretched_axis(4, 0, 1, false), stretched_axis(6, 0, 1, false), stretched_axis(3, 0, 1, false)});
   const Grid b({stretched_axis(6, 0, 1, false), stretched_axis(4, 0, 1, false), stretched_axis(3, 0, 1, false)});
-  const CellGradientKernel kernel(a);
-  EXPECT_TRUE(kernel.fits(a));
-  EXPECT_FALSE(kernel.fits(b));
+  const CellGradientKernel kernel(Block::whole(a));
+  EXPECT_TRUE(kernel.fits(Block::whole(a)));
+  EXPECT_FALSE(kernel.fits(Block::whole(b)));
 }
 
 }  // namespace

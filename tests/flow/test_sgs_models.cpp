@@ -68,7 +68,7 @@ TEST(SgsModels, VremanModelMatchesKernelAndZeroInSolid) {
   std::vector<std::uint8_t> solid(6 * 5 * 4, 0);
   solid[7] = 1;  // cell (1, 1, 0)
   model.set_solid_cells(solid);
-  model.compute(g, u, nu_t);
+  model.compute(Block::whole(g), u, nu_t);
   GradientTensor alpha{};
   for (int p = 0; p < 3; ++p)
     for (int q = 0; q < 3; ++q) alpha[static_cast<std::size_t>(p)][static_cast<std::size_t>(q)] = A[q][p];
@@ -103,9 +103,9 @@ TEST(SgsModels, DynamicModelOnALinearFieldGivesZero) {
   VremanModel model(VremanSettings{.dynamic = true});
   model.set_solid_cells(solid);
   Field nu_t(dec, 1);
-  EXPECT_THROW(model.compute(g, u, nu_t), RuntimeError);  // ν not set
+  EXPECT_THROW(model.compute(Block::whole(g), u, nu_t), RuntimeError);  // ν not set
   model.set_viscosity(1e-3);
-  model.compute(g, u, nu_t);
+  model.compute(Block::whole(g), u, nu_t);
   EXPECT_NEAR(model.last_dynamic().numerator, 0.0, 1e-12);
   EXPECT_LT(model.last_dynamic().denominator, 0.0);
   EXPECT_LT(model.coefficient(), 1e-15);

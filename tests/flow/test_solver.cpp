@@ -244,10 +244,10 @@ class ConstantEddyViscosity : public EddyViscosityModel {
  public:
   explicit ConstantEddyViscosity(double v) : v_(v) {}
   std::string name() const override { return "constant"; }
-  void compute(const Grid& g, const VelocityField&, Field& nu_t) override {
-    for (int k = 0; k < g.n(2); ++k)
-      for (int j = 0; j < g.n(1); ++j)
-        for (int i = 0; i < g.n(0); ++i) nu_t(i, j, k) = v_;
+  void compute(const Block& b, const VelocityField&, Field& nu_t) override {
+    for (int k = 0; k < b.n(2); ++k)
+      for (int j = 0; j < b.n(1); ++j)
+        for (int i = 0; i < b.n(0); ++i) nu_t(i, j, k) = v_;
     ++calls;
   }
   int calls = 0;
