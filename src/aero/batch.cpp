@@ -175,6 +175,8 @@ RunDefaults read_run_defaults(const std::filesystem::path& file) {
   b.host = run.text("host", {.def = b.host});
   b.remote_dir = run.text("remote_dir", {.def = b.remote_dir});
   b.remote_program = run.text("remote_fast", {.def = b.remote_program});
+  b.mpiexec = run.text("mpiexec", {.def = b.mpiexec});
+  split_mpiexec(b.mpiexec, "run.mpiexec");  // not blank
   cfg.finish();
   return d;
 }
@@ -207,7 +209,7 @@ std::string slurm_job_script(const Job& job, const BatchOptions& o, const std::f
   for (const auto& a : o.sbatch_args) s << "#SBATCH " << a << "\n";
   const std::string launch =
       o.ranks > 1 ? (o.scheduler ? fmt::format("srun --ntasks={} --cpus-per-task={} ", o.ranks, o.threads)
-                                 : fmt::format("mpirun -np {} ", o.ranks))
+                                 : fmt::format("{} -np {} ", o.mpiexec, o.ranks))
                   : "";
   s << "set -u\n"
     << "cd " << sh_quoted(dir) << " || exit 1\n"

@@ -56,6 +56,7 @@ struct BatchOptions {
   std::string host;                      // ssh destination ([user@]host or an ssh_config alias); empty: here
   std::string remote_dir = "fast-runs";  // on the host, relative to the login folder or absolute
   std::string remote_program;            // the solver on the host (default: fast-flow from its PATH)
+  std::string mpiexec = "mpirun";        // the ssh back end's MPI launcher (with its options) when ranks > 1
 };
 
 // Defaults of `fast aero test run` from the workspace configuration, fast.toml beside the database;
@@ -67,6 +68,7 @@ struct BatchOptions {
 //   partition = "compute"      account = "proj42"      time = "04:00:00"     ranks = 1
 //   max_jobs = 16              sbatch_args = ["--qos=long"]                 grace_s = 120
 //   host = "hpc-login"         remote_dir = "/scratch/jdoe/fast-runs"      remote_fast = "fast-flow"
+//   mpiexec = "mpirun --oversubscribe"   # the MPI launcher of the local and ssh back ends (ranks > 1)
 // InputError (file, line, key) for an unknown key or a bad value.
 struct RunDefaults {
   std::string backend = "local";

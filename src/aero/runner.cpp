@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -70,9 +71,48 @@ std::optional<std::filesystem::path> find_program(const std::filesystem::path& p
   return std::nullopt;
 }
 
+namespace {
+
+// The processes whose parent is `parent` (from /proc/<pid>/stat).
+std::vector<pid_t> children_of(pid_t parent) {
+  std::vector<pid_t> found;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/proc", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream in(e.path() / "stat");
+    std::string stat;
+    std::getline(in, stat);
+    const auto shut = stat.rfind(')');  // the command name may hold blanks and parentheses
+    if (shut == std::string::npos) continue;
+    char state = 0;
+    long ppid = 0;
+    if (std::sscanf(stat.c_str() + shut + 1, " %c %ld", &state, &ppid) == 2 && ppid == parent)
+      found.push_back(static_cast<pid_t>(std::stol(name)));
+  }
+  return found;
+}
+
+}  // namespace
+
+std::vector<std::string> split_mpiexec(const std::string& text, const std::string& key) {
+  std::vector<std::string> words;
+  std::size_t at = 0;
+  while ((at = text.find_first_not_of(" \t", at)) != std::string::npos) {
+    const std::size_t end = text.find_first_of(" \t", at);
+    words.push_back(text.substr(at, end == std::string::npos ? std::string::npos : end - at));
+    at = end;
+  }
+  if (words.empty())
+    throw InputError(ErrorContext{.key = key, .value = "\"" + text + "\"", .expected = "an MPI launcher, e.g. mpirun"});
+  return words;
+}
+
 LocalExecutor::LocalExecutor(SolverCommand command, int slots)
     : extra_args_(std::move(command.extra_args)), slots_(slots) {
   if (slots < 1) throw InputError(ErrorContext{.key = "--jobs", .value = std::to_string(slots), .expected = ">= 1"});
+  if (command.ranks < 1)
+    throw InputError(ErrorContext{.key = "--ranks", .value = std::to_string(command.ranks), .expected = ">= 1"});
   auto p = find_program(command.program);
   if (!p)
     throw RuntimeError(ErrorContext{
@@ -80,11 +120,25 @@ LocalExecutor::LocalExecutor(SolverCommand command, int slots)
         .value = command.program.string(),
         .detail = "the flow solver executable was not found (build the fast-flow target, or give its path)"});
   program_ = *p;
+  if (command.ranks > 1) {
+    if (command.mpiexec.empty()) command.mpiexec = {"mpirun"};
+    const auto launcher = find_program(command.mpiexec.front());
+    if (!launcher)
+      throw RuntimeError(ErrorContext{
+          .key = "mpiexec",
+          .value = command.mpiexec.front(),
+          .detail = fmt::format("the MPI launcher for --ranks {} was not found (install openmpi-bin, or give "
+                                "--mpiexec)",
+                                command.ranks)});
+    launcher_ = command.mpiexec;
+    launcher_.front() = launcher->string();
+    launcher_.insert(launcher_.end(), {"-np", std::to_string(command.ranks)});
+  }
 }
 
 LocalExecutor::~LocalExecutor() {
   // Never leave children behind: ask them to stop, then reap them.
-  for (auto& [pid, c] : children_) ::kill(pid, SIGTERM);
+  for (auto& [pid, c] : children_) stop(pid);
   for (auto& [pid, c] : children_) {
     int status = 0;
     ::waitpid(pid, &status, 0);
@@ -95,7 +149,8 @@ void LocalExecutor::start(const Job& job) {
   const std::filesystem::path dir = std::filesystem::absolute(job.run_dir);
   std::filesystem::create_directories(dir / job.output_dir);
   // Everything the child needs is prepared before fork (only async-signal-safe calls after it).
-  std::vector<std::string> args{program_.string(), job.case_file.string(), "-o", job.output_dir.string()};
+  std::vector<std::string> args = launcher_;
+  args.insert(args.end(), {program_.string(), job.case_file.string(), "-o", job.output_dir.string()});
   args.insert(args.end(), extra_args_.begin(), extra_args_.end());
   args.insert(args.end(), job.extra_args.begin(), job.extra_args.end());
   std::vector<char*> argv;
@@ -166,9 +221,11 @@ std::optional<JobResult> LocalExecutor::wait_one(double timeout_s) {
       }
       return r;
     }
-    // Kill jobs that ignore an interrupt for too long.
+    // Kill jobs that ignore an interrupt for too long (a launcher's ranks first).
     for (auto& [p, c] : children_)
       if (c.interrupt_time && seconds_since(*c.interrupt_time) > kill_timeout_s_) {
+        if (!launcher_.empty())
+          for (const pid_t r : children_of(p)) ::kill(r, SIGKILL);
         ::kill(p, SIGKILL);
         c.interrupt_time.reset();
       }
@@ -183,8 +240,15 @@ void LocalExecutor::interrupt_all() {
     if (c.interrupted) continue;
     c.interrupted = true;
     c.interrupt_time = clock::now();
-    ::kill(pid, SIGTERM);
+    stop(pid);
   }
+}
+
+void LocalExecutor::stop(int pid) const {
+  // with a launcher: its ranks (it exits when they have); none started yet: the launcher
+  const std::vector<pid_t> ranks = launcher_.empty() ? std::vector<pid_t>{} : children_of(pid);
+  if (ranks.empty()) ::kill(pid, SIGTERM);
+  for (const pid_t r : ranks) ::kill(r, SIGTERM);
 }
 
 std::string progress_text(int total, int finished, int failed, const std::vector<RunningJobState>& running,

@@ -10,7 +10,11 @@
 // LocalExecutor runs `PROGRAM CASE.toml -o OUTPUT [extra args]` as child processes (fork + execve),
 // each in its run folder, with OMP_NUM_THREADS = threads, stdout and stderr to <run>/solver.log, in
 // its own process group (so that one Ctrl-C reaches the runner, which forwards exactly one SIGTERM),
-// and with PR_SET_PDEATHSIG so that a child stops if the runner dies.
+// and with PR_SET_PDEATHSIG so that a child stops if the runner dies. With ranks > 1 the child is
+// the MPI launcher, `MPIEXEC... -np RANKS PROGRAM CASE.toml -o OUTPUT ...` (Open MPI's mpirun by
+// default; its options, e.g. --oversubscribe, come with it), OMP_NUM_THREADS = threads per rank,
+// and a stop goes to the ranks themselves (the launcher's children): Open MPI's mpirun would turn a
+// SIGTERM of its own into SIGKILL of the ranks a second later, before a large checkpoint is out.
 //
 // A batch back end (BatchExecutor, batch.hpp: Slurm, SSH, SSH + Slurm) writes a job script into the run folder and
 // submits it; its jobs outlive the runner: handle() names a started job for the database, adopt() lets a later runner
@@ -81,14 +85,21 @@ std::string solver_log_reason(const std::filesystem::path& log);
 struct SolverCommand {
   std::filesystem::path program = "fast-flow";  // a path, or a name looked up in PATH
   std::vector<std::string> extra_args;
+  int ranks = 1;                               // MPI ranks per run (local back end); 1: no launcher
+  std::vector<std::string> mpiexec{"mpirun"};  // the launcher (looked up in PATH) and its options
 };
+
+// The launcher words of an `mpiexec` option or `[run] mpiexec` string, split at blanks
+// ("mpirun --oversubscribe" → {"mpirun", "--oversubscribe"}); InputError (key `key`) when empty.
+std::vector<std::string> split_mpiexec(const std::string& text, const std::string& key);
 
 // Resolve a program name through PATH (a name with a '/' is taken as a path). nullopt when absent.
 std::optional<std::filesystem::path> find_program(const std::filesystem::path& program);
 
 class LocalExecutor final : public Executor {
  public:
-  // RuntimeError when the program does not exist or is not executable.
+  // RuntimeError when the program (or, with ranks > 1, the launcher) does not exist or is not
+  // executable; InputError for slots or ranks < 1.
   LocalExecutor(SolverCommand command, int slots);
   ~LocalExecutor() override;
   std::string name() const override { return "local"; }
@@ -109,9 +120,11 @@ class LocalExecutor final : public Executor {
   };
   std::filesystem::path program_;
   std::vector<std::string> extra_args_;
+  std::vector<std::string> launcher_;  // empty: the program runs alone; else launcher and options up to -np N
   int slots_;
   double kill_timeout_s_ = 120;
   std::map<int, Child> children_;  // by pid
+  void stop(int pid) const;        // SIGTERM to the solver (a launcher's ranks)
 };
 
 struct RunnerCallbacks {

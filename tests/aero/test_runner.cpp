@@ -208,3 +208,71 @@ TEST(Runner, FewerRunsThanSlotsShareTheIdleThreads) {
   EXPECT_EQ(run_jobs(full, four, {}, {.poll_s = 0.001}).succeeded, 4);
   for (const auto& [id, n] : full.threads) EXPECT_EQ(n, 2) << id;
 }
+
+namespace {
+// A fake solver for MPI launches: each rank writes rank.<r> (its rank and the world size), then
+// sleeps FAKE_SLEEP s; SIGTERM makes it write stopped.<r> and exit 130, as fast-flow's ranks do.
+std::filesystem::path write_fake_rank(const std::filesystem::path& dir) {
+  std::filesystem::create_directories(dir);
+  const auto p = dir / "fake-rank";
+  std::ofstream(p) << "#!/bin/sh\n"
+                   << "r=$OMPI_COMM_WORLD_RANK\n"
+                   << "trap 'echo $r > stopped.$r; exit 130' TERM\n"
+                   << "echo \"$r $OMPI_COMM_WORLD_SIZE $OMP_NUM_THREADS $*\" > rank.$r\n"
+                   << "sleep \"${FAKE_SLEEP:-0}\" & wait $!\n";
+  std::filesystem::permissions(p, std::filesystem::perms::owner_all);
+  return p;
+}
+const std::vector<std::string> test_mpiexec{"mpirun", "--allow-run-as-root", "--oversubscribe"};
+}  // namespace
+
+// --ranks 3: the launcher starts three ranks in the run folder, each with the job's threads and the
+// solver's arguments; the job ends as one.
+TEST(Runner, RanksRunThroughTheMpiLauncher) {
+  if (!find_program("mpirun")) GTEST_SKIP() << "no mpirun";
+  auto dir = aero_test::scratch("runner-ranks");
+  LocalExecutor ex({write_fake_rank(dir / "bin"), {}, 3, test_mpiexec}, 1);
+  auto jobs = make_jobs(dir, 1);
+  const auto sum = run_jobs(ex, jobs, {}, {.report_interval_s = 10, .poll_s = 0.05});
+  EXPECT_EQ(sum.succeeded, 1);
+  for (int r = 0; r < 3; ++r) {
+    std::ifstream in(dir / "run0" / ("rank." + std::to_string(r)));
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(line, std::to_string(r) + " 3 2 case.toml -o output") << "rank " << r;
+  }
+}
+
+// A stop reaches the ranks themselves (not only the launcher): every rank takes its SIGTERM and
+// exits 130, and the job is interrupted, not failed.
+TEST(Runner, StopReachesEveryRank) {
+  if (!find_program("mpirun")) GTEST_SKIP() << "no mpirun";
+  auto dir = aero_test::scratch("runner-ranks-stop");
+  ::setenv("FAKE_SLEEP", "30", 1);
+  LocalExecutor ex({write_fake_rank(dir / "bin"), {}, 2, test_mpiexec}, 1);
+  ex.set_kill_timeout(20);
+  auto jobs = make_jobs(dir, 1);
+  std::thread stopper([&] {
+    for (int i = 0; i < 200 && !std::filesystem::exists(dir / "run0" / "rank.1"); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    fast::request_stop();
+  });
+  const auto sum = run_jobs(ex, jobs, {}, {.report_interval_s = 10, .poll_s = 0.05});
+  stopper.join();
+  fast::clear_stop_request();
+  ::unsetenv("FAKE_SLEEP");
+  EXPECT_EQ(sum.interrupted, 1);
+  EXPECT_LT(sum.wall_s, 15.0);  // not the 30 s sleep, nor the kill timeout
+  for (int r = 0; r < 2; ++r)
+    EXPECT_TRUE(std::filesystem::exists(dir / "run0" / ("stopped." + std::to_string(r)))) << "rank " << r;
+}
+
+TEST(Runner, BadRanksAndLauncher) {
+  auto dir = aero_test::scratch("runner-ranks-bad");
+  const auto solver = write_fake_rank(dir / "bin");
+  EXPECT_THROW(LocalExecutor({solver, {}, 0, test_mpiexec}, 1), fast::InputError);
+  EXPECT_THROW(LocalExecutor({solver, {}, 2, {"/nonexistent/mpirun"}}, 1), fast::RuntimeError);
+  EXPECT_NO_THROW(LocalExecutor({solver, {}, 1, {"/nonexistent/mpirun"}}, 1));  // one rank: no launcher
+  EXPECT_EQ(split_mpiexec("  mpirun   --oversubscribe ", "k"), (std::vector<std::string>{"mpirun", "--oversubscribe"}));
+  EXPECT_THROW(split_mpiexec("   ", "run.mpiexec"), fast::InputError);
+}

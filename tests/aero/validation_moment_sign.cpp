@@ -12,8 +12,11 @@
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
+#include <map>
 
 #include "aero/aero_test.hpp"
+#include "aero/runner.hpp"
 #include "core/validation_record.hpp"
 #include "shapes.hpp"
 
@@ -132,4 +135,36 @@ TEST(AeroValidation, InclinedPlateCentreOfPressureLiesTowardTheUpstreamEdge) {
                         .grid = "10 cells per plate length, 3 flow lengths",
                         .passed = upstream * x_cp > 0.03 && upstream * x_cp < 0.2});
   }
+}
+
+// The local back end on 2 MPI ranks (fast aero test run --ranks 2): the broadside plate's
+// coefficients are those of the one-rank run (the solver on blocks equals the whole grid to
+// round-off, its subgrid model and body included), and the run's summary says 2 ranks.
+TEST(AeroValidation, APlateTestOnTwoMpiRanksGivesTheOneRankCoefficients) {
+  const auto solver = flow_solver();
+  if (!std::filesystem::exists(solver)) GTEST_SKIP() << "fast-flow not built beside this test (" << solver << ")";
+  if (!aero::find_program("mpirun")) GTEST_SKIP() << "no mpirun";
+  const auto dir = aero_test::scratch("two-ranks");
+  const auto db = dir / "fast.db";
+  std::map<int, std::array<double, 6>> coefficients;
+  for (const int ranks : {1, 2}) {
+    const std::string name = "ranks" + std::to_string(ranks);
+    aero::create_test(db, plate_test(name, write_plate(dir / "config", name, -0.5), "90"));
+    aero::RunOptions o = plate_run_options(solver);
+    o.solver.ranks = ranks;
+    o.solver.mpiexec = {"mpirun", "--allow-run-as-root", "--oversubscribe"};
+    const auto r = aero::run_test(db, name, o);
+    ASSERT_EQ(r.summary.succeeded, 1) << name;
+    const auto res = aero::load_results(db, name);
+    ASSERT_EQ(res.results.size(), 1u);
+    for (int k = 0; k < 6; ++k) coefficients[ranks][static_cast<std::size_t>(k)] = res.results.begin()->second.mean[k];
+    std::ifstream summary(std::filesystem::path(res.test.folder) / "runs" / res.runs.front().label / "output" /
+                          "summary.json");
+    const std::string text((std::istreambuf_iterator<char>(summary)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("\"ranks\": " + std::to_string(ranks)), std::string::npos) << text.substr(0, 400);
+  }
+  for (std::size_t k = 0; k < 6; ++k)
+    EXPECT_NEAR(coefficients[2][k], coefficients[1][k], 1e-10 * (std::abs(coefficients[1][k]) + 1e-3))
+        << "coefficient " << k << ": " << coefficients[1][k] << " on one rank";
+  EXPECT_LT(coefficients[1][2], -0.5);  // the plate's normal force is there
 }

@@ -54,7 +54,10 @@ void add_slurm_options(CLI::App* c, const std::shared_ptr<std::string>& backend,
   c->add_option("--partition", o->partition, "Slurm partition");
   c->add_option("--account", o->account, "Slurm account");
   c->add_option("--time", o->time_limit, "Slurm time limit per job, [D-]HH:MM:SS (requeued from its checkpoint)");
-  c->add_option("--ranks", o->ranks, "MPI ranks per run (srun)")->capture_default_str();
+  c->add_option("--ranks", o->ranks, "MPI ranks per run (local and ssh: through --mpiexec; Slurm: srun)")
+      ->capture_default_str();
+  c->add_option("--mpiexec", o->mpiexec, "The MPI launcher with its options, e.g. \"mpirun --oversubscribe\"")
+      ->capture_default_str();
   c->add_option("--max-jobs", o->max_jobs, "Slurm jobs queued or running at once")->capture_default_str();
   c->add_option("--sbatch-arg", o->sbatch_args, "A further sbatch option (repeatable), e.g. --qos=long");
 }
@@ -63,7 +66,10 @@ std::unique_ptr<Executor> make_executor(const std::string& backend, const RunOpt
   if (backend == "local") {
     if (batch.detach) throw fast::InputError("--detach needs a batch back end (--backend slurm, ssh or ssh+slurm)");
     if (!batch.host.empty()) throw fast::InputError("--host needs --backend ssh or ssh+slurm");
-    return std::make_unique<LocalExecutor>(run.solver, run.jobs);
+    SolverCommand solver = run.solver;
+    solver.ranks = batch.ranks;
+    solver.mpiexec = split_mpiexec(batch.mpiexec, "--mpiexec");
+    return std::make_unique<LocalExecutor>(solver, run.jobs);
   }
   const bool remote = backend != "slurm";
   if (remote && batch.host.empty())
@@ -91,6 +97,7 @@ void apply_workspace_defaults(const CLI::App* c, const std::filesystem::path& db
   if (unset("--host")) batch.host = d.batch.host;
   if (unset("--remote-dir")) batch.remote_dir = d.batch.remote_dir;
   if (unset("--remote-fast")) batch.remote_program = d.batch.remote_program;
+  if (unset("--mpiexec")) batch.mpiexec = d.batch.mpiexec;
   batch.grace_s = d.batch.grace_s;
 }
 
