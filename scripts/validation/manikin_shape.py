@@ -27,10 +27,7 @@ import sys
 FILES = {"male": "ANSUR_II_MALE_Public.csv", "female": "ANSUR_II_FEMALE_Public.csv"}
 
 # Known to be outside, with the reason; --check does not fail on these (they are listed in the doc).
-KNOWN = {
-    "sittingheight": "the manikin's thigh carries half of the pelvis section (the buttock) into hip flexion, and "
-                     "rigid buttocks and thighs do not compress on the seat as a sitting person's do",
-}
+KNOWN = {}
 
 
 def read_csv(path, comment=True):

@@ -124,9 +124,6 @@ BodyGeometry body_geometry(const Anthropometry& A) {
     y_shoulder = std::max(chest_b * 0.8, std::min(y_shoulder, (deltoid_b - r_axilla - (1 - t) * y_clear) / t));
   }
   const double y_arm_low = std::max(y_shoulder, y_clear);
-  const double y_hip = hip_b / 2;
-  const double r_knee = 0.92 * A("lowerthighcircumference") / (2 * kPi);
-  const double y_knee = r_knee + 0.005;
   const Eigen::Vector2d neck_base = axes_for_girth(A("neckcircumferencebase"), 0.9);
   const Eigen::Vector2d neck_top = axes_for_girth(A("neckcircumference"), 0.9);
 
@@ -202,10 +199,35 @@ BodyGeometry body_geometry(const Anthropometry& A) {
     g.lofts[center_torso] = l;
     g.joint_centres[center_torso] = {0, 0, z_waist};
   }
-  // --- lower torso: hip joints to omphalion ---
+  // --- the thigh's sections; the one at the gluteal furrow (crotch level) meets the pelvis ---
+  const double y_hip = hip_b / 2;
+  const double r_knee = 0.92 * A("lowerthighcircumference") / (2 * kPi);
+  const double y_knee = r_knee + 0.005;
+  auto thigh_y = [&](double z) { return lerp(y_knee, y_hip, (z - z_knee) / (z_hip - z_knee)); };
+  auto thigh_section = [&](double z, double girth) {
+    CrossSection s = girth_section(z, girth, 1.1, -0.02 * hip_a, thigh_y(z));
+    if (s.b > s.cy) {
+      // thighs that touch stop at the mid-sagittal plane and flatten against each other there: the
+      // section squares off (exponent up to 4) to keep its girth, and only deepens beyond that
+      s.b = s.cy;
+      s.n = exponent_for_girth(s.a, s.b, girth, 2.0, 4.0);
+      if (superellipse_perimeter(s.a, s.b, s.n) < girth) s.a = depth_for_girth(s.b, girth, s.n);
+    }
+    return s;
+  };
+  const CrossSection furrow = thigh_section(z_crotch, A("thighcircumference"));
+  // --- lower torso: gluteal furrow to omphalion ---
+  // The thigh ends at the gluteal furrow (crotch level), as the dissected thighs of the segment
+  // tables do behind the hip (Clauser et al. 1969: a plane from the furrow to the anterior iliac
+  // spine): the buttocks below the hip joints are pelvis, and stay with it when the hip flexes. The
+  // lowest section spans both thighs' furrow sections; the buttock is fullest (buttock depth and
+  // circumference) at buttock height and the hip joints.
   {
     Loft l;
     const double zm = 0.5 * (z_hip + z_waist);
+    const double z_buttock = std::clamp(A("buttockheight"), z_crotch + 0.01, z_hip - 0.005);
+    l.sections.push_back({z_crotch, furrow.a, furrow.cy + furrow.b, furrow.cx, 0, furrow.n});
+    l.sections.push_back({z_buttock, hip_a, hip_b, -0.1 * hip_a, 0, n_hip});
     l.sections.push_back({z_hip, hip_a, hip_b, -0.1 * hip_a, 0, n_hip});
     l.sections.push_back(
         {zm, 0.5 * (hip_a + waist_a), 1.02 * 0.5 * (hip_b + waist_b), -0.05 * hip_a, 0, 0.5 * (n_hip + n_waist)});
@@ -215,24 +237,13 @@ BodyGeometry body_geometry(const Anthropometry& A) {
   }
   // --- legs (left, then mirrored) ---
   {
-    Loft thigh;
-    auto y_line = [&](double z) { return lerp(y_knee, y_hip, (z - z_knee) / (z_hip - z_knee)); };
-    // top: the left half of the pelvis section
+    Loft thigh;  // knee to the gluteal furrow; above it, the pelvis
     thigh.sections.push_back({z_knee, r_knee, r_knee, 0, y_knee, 2});
     const double z_lower = z_knee + 0.1;
-    thigh.sections.push_back(girth_section(z_lower, A("lowerthighcircumference"), 1.0, 0, y_line(z_lower)));
-    const double z_mid = lerp(z_knee, z_crotch, 0.6);
-    const double g_mid = lerp(A("lowerthighcircumference"), A("thighcircumference"), 0.8);
-    for (auto [z, girth] : {std::pair{z_mid, g_mid}, std::pair{z_crotch, A("thighcircumference")}}) {
-      CrossSection s = girth_section(z, girth, 1.1, -0.02 * hip_a, y_line(z));
-      if (s.b > s.cy) {  // stop at the mid-sagittal plane, keep the girth
-        s.b = s.cy;
-        s.a = depth_for_girth(s.b, girth, 2.0);
-      }
-      thigh.sections.push_back(s);
-    }
-    thigh.sections.push_back({z_hip, hip_a, hip_b / 2, -0.1 * hip_a, y_hip, n_hip});
-    // a lower section must not be wider than its neighbours' midline allows
+    thigh.sections.push_back(girth_section(z_lower, A("lowerthighcircumference"), 1.0, 0, thigh_y(z_lower)));
+    thigh.sections.push_back(
+        thigh_section(lerp(z_knee, z_crotch, 0.6), lerp(A("lowerthighcircumference"), A("thighcircumference"), 0.8)));
+    thigh.sections.push_back(furrow);
     g.lofts[upper_leg_l] = thigh;
     g.joint_centres[upper_leg_l] = {0, y_hip, z_hip};
 

@@ -14,7 +14,8 @@
 // on the floor between the heels); the feet are lofted along x.
 //
 // Segments do not overlap in the standing pose (torso breadth is limited by the arms, each thigh
-// stops at the mid-sagittal plane), so their volumes add up without counting any mass twice.
+// stops at the mid-sagittal plane and, above, at the gluteal furrow (crotch level), where the pelvis
+// with the buttocks begins), so their volumes add up without counting any mass twice.
 
 #include <Eigen/Core>
 #include <array>

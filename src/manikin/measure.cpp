@@ -48,6 +48,33 @@ std::pair<double, double> z_range(const Mesh& m, const Tags& tags) {
   return {lo, hi};
 }
 
+// Volume of the part of a loft (placed without rotation) below z_top and in front of x > x0, m³:
+// the superellipse sections' area beyond x0, integrated along z (midpoint rules).
+double volume_below_in_front(const Loft& l, double z_top, double x0) {
+  constexpr int kSlices = 40, kStrips = 400;
+  double v = 0;
+  for (std::size_t i = 0; i + 1 < l.sections.size(); ++i) {
+    const CrossSection &s0 = l.sections[i], &s1 = l.sections[i + 1];
+    const double z1 = std::min(s1.z, z_top);
+    if (z1 <= s0.z) continue;
+    const double dz = (z1 - s0.z) / kSlices;
+    for (int k = 0; k < kSlices; ++k) {
+      const double t = (s0.z + (k + 0.5) * dz - s0.z) / (s1.z - s0.z);
+      auto mix = [t](double a, double b) { return a + t * (b - a); };
+      const double a = mix(s0.a, s1.a), b = mix(s0.b, s1.b), cx = mix(s0.cx, s1.cx), n = mix(s0.n, s1.n);
+      const double u0 = std::clamp((x0 - l.offset.x() - cx) / a, -1.0, 1.0);  // from the centre, in units of a
+      const double du = (1 - u0) / kStrips;
+      double area = 0;
+      for (int j = 0; j < kStrips; ++j) {
+        const double u = u0 + (j + 0.5) * du;
+        area += 2 * b * std::pow(std::max(0.0, 1 - std::pow(std::abs(u), n)), 1 / n) * a * du;
+      }
+      v += area * dz;
+    }
+  }
+  return v;
+}
+
 // The body of `spec` standing, without equipment.
 ManikinSpec standing_body(const ManikinSpec& spec) {
   ManikinSpec standing = spec;
@@ -96,7 +123,7 @@ std::vector<SurfaceMeasure> measure_like_survey(const ManikinSpec& spec) {
       {"hip_l.flexion_deg", 90}, {"hip_r.flexion_deg", 90}, {"knee_l.flexion_deg", 90}, {"knee_r.flexion_deg", 90}};
   const ManikinModel s = ManikinModel::build(sitting);
   const Mesh seated = s.body_mesh();
-  add("sittingheight", z_range(seated, {"head"}).second - z_range(seated, kPelvisThighs).first);
+  add("sittingheight", z_range(seated, {"head"}).second - (z_range(seated, kPelvisThighs).first + kSeatCompression_m));
   return out;
 }
 
@@ -117,9 +144,13 @@ std::vector<TableSegment> segment_masses_as_tables(const ManikinSpec& spec) {
     return std::pair{mass(proximal) + mass(distal) - d, d};
   };
   const auto [arm, forearm] = recut(upper_arm_l, lower_arm_l, A("wristheight") + A("radialestylionlength"));
-  const auto [thigh, shank] = recut(upper_leg_l, lower_leg_l, A("tibialheight"));
+  const auto [thigh_only, shank] = recut(upper_leg_l, lower_leg_l, A("tibialheight"));
+  const Eigen::Vector3d& hip = m.geometry().joint_centres[upper_leg_l];
+  const double groin =
+      m.segment_density(lower_torso) * volume_below_in_front(m.geometry().lofts[lower_torso], hip.z(), hip.x());
+  const double thigh = thigh_only + groin / 2;
   return {{"headneck", mass(head) + mass(neck)},
-          {"trunk", mass(upper_torso) + mass(center_torso) + mass(lower_torso)},
+          {"trunk", mass(upper_torso) + mass(center_torso) + mass(lower_torso) - groin},
           {"arm", arm},
           {"forearm", forearm},
           {"hand", mass(hand_l)},

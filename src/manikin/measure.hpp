@@ -21,8 +21,10 @@
 //   chestbreadth          torso at chest height
 //   chestdepth            torso at chest height, along x
 //   hipbreadth            pelvis and thighs, the largest breadth between crotch and iliac crest
-//   sittingheight         vertex above the lowest point of buttocks and thighs, sitting erect
-//                         (hips and knees flexed 90°, trunk upright)
+//   sittingheight         vertex above the seat, sitting erect (hips and knees flexed 90°, trunk
+//                         upright): the seat is kSeatCompression_m above the lowest point of the
+//                         rigid pelvis and thighs, the depth by which a seated person's tissue is
+//                         compressed on the survey's hard seat
 // Units: m; frame: manikin (z up from the floor).
 
 #include <string>
@@ -31,6 +33,12 @@
 #include "manikin/manikin.hpp"
 
 namespace fast::manikin {
+
+// The seated tissue's compression on a hard seat, m. Makhsous et al. (Clinical Anatomy 24:638, 2011,
+// MRI of 11 subjects): the soft tissue under the ischial tuberosities is 73.8 ± 9.0 mm thick with the
+// hips flexed 90° and unloaded, and the sitting load takes nearly half of it away: 0.035 m. The rigid
+// manikin keeps its unloaded shape; the survey's seat is where its compressed tissue ends.
+inline constexpr double kSeatCompression_m = 0.035;
 
 struct SurfaceMeasure {
   std::string name;    // ANSUR II measurement name
@@ -48,7 +56,10 @@ std::vector<SurfaceMeasure> measure_like_survey(const ManikinSpec& spec);
 // forearm, hand, thigh, shank, foot. The model's elbow and knee turn about joint centres; the
 // tables cut at the joint lines, the survey's radiale (wrist height + radiale–stylion length) and
 // tibiale (tibiale height): the mass between a joint centre and its joint line moves to the segment
-// on the other side of the line (mesh::volume_below of the two segments' shells at the line).
+// on the other side of the line (mesh::volume_below of the two segments' shells at the line). The
+// model's thigh ends at the gluteal furrow, the tables' at a plane from the furrow behind up to the
+// anterior iliac spine in front: the pelvis below the hip joints and in front of them (the groin)
+// moves to the thighs, half to each (loft integrals).
 struct TableSegment {
   std::string name;
   double mass_kg = 0;

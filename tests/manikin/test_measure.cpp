@@ -1,9 +1,12 @@
 // The manikin's surface measured as the survey measures a person, and its silhouette areas.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <tuple>
 
 #include "core/error.hpp"
 #include "manikin/measure.hpp"
@@ -48,13 +51,37 @@ TEST(Measure, SurfaceGivesBackTheGirthsAndBreadthsItWasBuiltFrom) {
   }
 }
 
-TEST(Measure, SittingHeightIsVertexAboveTheSeat) {
-  const auto m = measured(Sex::male);
-  // rigid buttocks and thighs do not compress and the thigh carries the buttock into flexion:
-  // higher than the survey's seated people (docs/validation/manikin_shape.md), but below stature − knee
-  const double sit = m.at("sittingheight").mesh_m, model = m.at("sittingheight").model_m;
-  EXPECT_GT(sit, model);
-  EXPECT_LT(sit, model + 0.1);
+// ANSUR II (Gordon et al. 2014, public data): mean sitting height of the 4082 men and 1986 women,
+// and the RMS residual of its stature-and-mass regression (src/manikin/data/ansur2_regressions.csv).
+// The seat is kSeatCompression_m above the rigid body (measure.hpp).
+TEST(Measure, SittingHeightOfTheMeanSubjectsAgainstTheSurvey) {
+  for (auto [sex, mean_mm, rmse_mm] : {std::tuple{Sex::male, 918.3, 22.3}, std::tuple{Sex::female, 856.6, 21.4}}) {
+    const auto m = measured(sex);
+    EXPECT_NEAR(m.at("sittingheight").mesh_m, mean_mm / 1000, rmse_mm / 1000) << to_string(sex);
+  }
+}
+
+// Seated, the buttocks stay with the pelvis: the hip flexes at the gluteal furrow, so the lowest
+// point of the lower torso does not move, and it lies within the survey's error of the survey's
+// seat (stature − sitting height, where the compressed buttock rests); a thigh that carried the
+// buttock would turn it down under the seat, about half the buttock depth below the hip joint.
+TEST(Measure, SeatedButtocksStayWithThePelvis) {
+  auto lowest = [](const fast::mesh::TriangleMesh<fast::frame::Manikin>& m, const std::string& tag) {
+    double lo = INFINITY;
+    for (std::size_t t = 0; t < m.size(); ++t)
+      if (m.tag_names[static_cast<std::size_t>(m.tags[t])] == tag)
+        for (auto i : m.triangles[t]) lo = std::min(lo, m.vertices[static_cast<std::size_t>(i)].z());
+    return lo;
+  };
+  for (auto [sex, sitting_mm, rmse_mm] : {std::tuple{Sex::male, 918.3, 22.3}, std::tuple{Sex::female, 856.6, 21.4}}) {
+    ManikinSpec spec = mean_subject(sex);
+    const ManikinModel standing = ManikinModel::build(spec);
+    spec.angles_deg = {{"hip_l.flexion_deg", 90}, {"hip_r.flexion_deg", 90}};
+    const ManikinModel seated = ManikinModel::build(spec);
+    const double pelvis = lowest(seated.body_mesh(), "lower_torso");
+    EXPECT_NEAR(pelvis, lowest(standing.body_mesh(), "lower_torso"), 1e-9) << to_string(sex);
+    EXPECT_NEAR(pelvis, spec.body.stature_m - sitting_mm / 1000, rmse_mm / 1000) << to_string(sex);
+  }
 }
 
 // Projected areas of the standing body against ISO 7726 / Fanger (1970): projected-area factors of a
