@@ -105,7 +105,9 @@ std::vector<SurfaceMeasure> measure_like_survey(const ManikinSpec& spec) {
   add("chestcircumference", girth(body, A("chestheight"), kTorso));
   add("waistcircumference", girth(body, A("waistheightomphalion"), kTorso));
   add("buttockcircumference", girth(body, A("buttockheight"), kPelvisThighs));
-  add("thighcircumference", girth(body, A("crotchheight"), {"upper_leg_l"}));
+  // just below the gluteal furrow, where the thigh meets the pelvis (crotch height unless overridden higher)
+  const double z_furrow = std::min(A("crotchheight"), g.lofts[upper_leg_l].sections.back().z);
+  add("thighcircumference", girth(body, z_furrow - 0.001, {"upper_leg_l"}));
   add("calfcircumference", largest(z_ankle, z_knee, [&](double z) { return girth(body, z, {"lower_leg_l"}); }));
   add("bicepscircumferenceflexed",
       largest(z_elbow, z_shoulder, [&](double z) { return girth(body, z, {"upper_arm_l"}); }) / kArmRelaxedOverFlexed);

@@ -12,7 +12,8 @@
 //   chestcircumference    torso at chest (nipple) height
 //   waistcircumference    torso at omphalion height
 //   buttockcircumference  pelvis and both thighs at buttock height
-//   thighcircumference    left thigh at crotch height (the survey: at the gluteal furrow, just below)
+//   thighcircumference    left thigh 1 mm below the gluteal furrow (crotch height), the top of the
+//                         thigh (the survey: just below the furrow)
 //   calfcircumference     left shank, the largest girth (the survey's definition)
 //   bicepscircumferenceflexed   left upper arm, the largest girth, divided by kArmRelaxedOverFlexed:
 //                         the manikin's arm is relaxed, the survey's is flexed
@@ -35,9 +36,10 @@
 namespace fast::manikin {
 
 // The seated tissue's compression on a hard seat, m. Makhsous et al. (Clinical Anatomy 24:638, 2011,
-// MRI of 11 subjects): the soft tissue under the ischial tuberosities is 73.8 ± 9.0 mm thick with the
-// hips flexed 90° and unloaded, and the sitting load takes nearly half of it away: 0.035 m. The rigid
-// manikin keeps its unloaded shape; the survey's seat is where its compressed tissue ends.
+// MRI of 11 subjects; from the abstract): the soft tissue under the ischial tuberosities is
+// 73.8 ± 9.0 mm thick with the hips flexed 90° (135.9 mm supine), and the sitting load nearly halves
+// it: 0.035 m, a little under half. The rigid manikin keeps its unloaded shape; the survey's seat is
+// where its compressed tissue ends.
 inline constexpr double kSeatCompression_m = 0.035;
 
 struct SurfaceMeasure {
