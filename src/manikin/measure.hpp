@@ -12,7 +12,8 @@
 //   chestcircumference    torso at chest (nipple) height
 //   waistcircumference    torso at omphalion height
 //   buttockcircumference  pelvis and both thighs at buttock height
-//   thighcircumference    left thigh at crotch height (the survey: at the gluteal furrow, just below)
+//   thighcircumference    left thigh 1 mm below the gluteal furrow (crotch height), the top of the
+//                         thigh (the survey: just below the furrow)
 //   calfcircumference     left shank, the largest girth (the survey's definition)
 //   bicepscircumferenceflexed   left upper arm, the largest girth, divided by kArmRelaxedOverFlexed:
 //                         the manikin's arm is relaxed, the survey's is flexed
@@ -21,8 +22,10 @@
 //   chestbreadth          torso at chest height
 //   chestdepth            torso at chest height, along x
 //   hipbreadth            pelvis and thighs, the largest breadth between crotch and iliac crest
-//   sittingheight         vertex above the lowest point of buttocks and thighs, sitting erect
-//                         (hips and knees flexed 90°, trunk upright)
+//   sittingheight         vertex above the seat, sitting erect (hips and knees flexed 90°, trunk
+//                         upright): the seat is kSeatCompression_m above the lowest point of the
+//                         rigid pelvis and thighs, the depth by which a seated person's tissue is
+//                         compressed on the survey's hard seat
 // Units: m; frame: manikin (z up from the floor).
 
 #include <string>
@@ -31,6 +34,13 @@
 #include "manikin/manikin.hpp"
 
 namespace fast::manikin {
+
+// The seated tissue's compression on a hard seat, m. Makhsous et al. (Clinical Anatomy 24:638, 2011,
+// MRI of 11 subjects; from the abstract): the soft tissue under the ischial tuberosities is
+// 73.8 ± 9.0 mm thick with the hips flexed 90° (135.9 mm supine), and the sitting load nearly halves
+// it: 0.035 m, a little under half. The rigid manikin keeps its unloaded shape; the survey's seat is
+// where its compressed tissue ends.
+inline constexpr double kSeatCompression_m = 0.035;
 
 struct SurfaceMeasure {
   std::string name;    // ANSUR II measurement name
@@ -48,7 +58,10 @@ std::vector<SurfaceMeasure> measure_like_survey(const ManikinSpec& spec);
 // forearm, hand, thigh, shank, foot. The model's elbow and knee turn about joint centres; the
 // tables cut at the joint lines, the survey's radiale (wrist height + radiale–stylion length) and
 // tibiale (tibiale height): the mass between a joint centre and its joint line moves to the segment
-// on the other side of the line (mesh::volume_below of the two segments' shells at the line).
+// on the other side of the line (mesh::volume_below of the two segments' shells at the line). The
+// model's thigh ends at the gluteal furrow, the tables' at a plane from the furrow behind up to the
+// anterior iliac spine in front: the pelvis below the hip joints and in front of them (the groin)
+// moves to the thighs, half to each (loft integrals).
 struct TableSegment {
   std::string name;
   double mass_kg = 0;
