@@ -38,9 +38,9 @@ StatisticsSpec read_statistics(const Section& root) {
   return s;
 }
 
-void accumulate_moments(const Grid& grid, const VelocityField& u, const Field& p, const Field* nu_t, double w,
-                        int k_begin, int k_end, MomentSums& sums) {
-  const int nx = grid.n(0), ny = grid.n(1);
+void accumulate_moments(const std::array<int, 3>& n, const VelocityField& u, const Field& p, const Field* nu_t,
+                        double w, int k_begin, int k_end, MomentSums& sums) {
+  const int nx = n[0], ny = n[1];
   const ConstFieldView U = u[0].view(), V = u[1].view(), W = u[2].view(), P = p.view();
   const ConstFieldView N = nu_t ? nu_t->view() : ConstFieldView{};
   std::array<double*, moment_count> s{};
@@ -144,10 +144,14 @@ std::string profile_csv(const Profile& pr, const MomentSums& sums, double densit
   return format_csv(cols, rows);
 }
 
-FieldStatistics::FieldStatistics(StatisticsSpec spec, const Grid& grid)
-    : spec_(std::move(spec)), grid_(grid), nx_(grid.n(0)), ny_(grid.n(1)) {
+FieldStatistics::FieldStatistics(StatisticsSpec spec, const Grid& grid, std::array<int, 3> local)
+    : spec_(std::move(spec)),
+      grid_(grid),
+      n_(local == std::array<int, 3>{} ? std::array<int, 3>{grid.n(0), grid.n(1), grid.n(2)} : local),
+      nx_(static_cast<std::size_t>(n_[0])),
+      ny_(static_cast<std::size_t>(n_[1])) {
   if (spec_.enabled)
-    for (auto& v : sums_.sum) v.assign(static_cast<std::size_t>(grid.cells()), 0.0);
+    for (auto& v : sums_.sum) v.assign(nx_ * ny_ * static_cast<std::size_t>(n_[2]), 0.0);
   sums_.last_time = spec_.start;
 }
 
@@ -158,7 +162,7 @@ void FieldStatistics::sample(const VelocityField& u, const Field& p, const Field
   const double from = sums_.started ? sums_.last_time : spec_.start;
   const double w = time - from;
   if (!(w > 0.0)) return;
-  accumulate_moments(grid_, u, p, nu_t, w, 0, grid_.n(2), sums_);
+  accumulate_moments(n_, u, p, nu_t, w, 0, n_[2], sums_);
   sums_.weight += w;
   sums_.samples += 1;
   sums_.last_time = time;
@@ -189,6 +193,7 @@ int FieldStatistics::profile_axis() const {
 void FieldStatistics::write_profile(const std::filesystem::path& folder, double density) const {
   const int axis = profile_axis();
   if (!spec_.enabled || axis < 0 || !(sums_.weight > 0.0)) return;
+  if (!whole()) throw RuntimeError("flow: statistics profile written from a block's sums (gather_statistics first)");
   std::filesystem::create_directories(folder);
   const char* names = "xyz";
   write_file_atomic(folder / fmt::format("profile_{}.csv", names[axis]),
@@ -198,6 +203,7 @@ void FieldStatistics::write_profile(const std::filesystem::path& folder, double 
 std::vector<VtkCellField> FieldStatistics::vtk_fields(double density) const {
   std::vector<VtkCellField> f;
   if (!spec_.enabled || !(sums_.weight > 0.0)) return f;
+  if (!whole()) throw RuntimeError("flow: statistics fields written from a block's sums (gather_statistics first)");
   auto wanted = [&](const char* name) {
     return std::find(spec_.vtk_fields.begin(), spec_.vtk_fields.end(), name) != spec_.vtk_fields.end();
   };

@@ -65,9 +65,10 @@ struct MomentSums {
 };
 
 // Kernel: add w * (u, v, w, p, products, nu_t) of cells k in [k_begin, k_end) (all i, j) to the
-// sums. u: the staggered velocity with valid ghosts; nu_t may be null (zero). Pure; OpenMP over k.
-void accumulate_moments(const Grid& grid, const VelocityField& u, const Field& p, const Field* nu_t, double w,
-                        int k_begin, int k_end, MomentSums& sums);
+// sums of an n[0] × n[1] × n[2] block of cells. u: the staggered velocity with valid ghosts; nu_t
+// may be null (zero). Pure; OpenMP over k.
+void accumulate_moments(const std::array<int, 3>& n, const VelocityField& u, const Field& p, const Field* nu_t,
+                        double w, int k_begin, int k_end, MomentSums& sums);
 
 // Plane-and-time averages along the one non-periodic direction `axis` of the grid.
 struct Profile {
@@ -79,9 +80,13 @@ struct Profile {
 // plane means. Requires sums.weight > 0.
 Profile plane_average(const Grid& grid, const MomentSums& sums, int axis);
 
+// On several MPI ranks each rank's FieldStatistics holds the sums of its block (`local` cells) and
+// samples them; rank 0's copy of the whole grid receives them (gather_statistics, rank_io.hpp)
+// and is the one that writes profiles, VTK fields and checkpoints.
 class FieldStatistics {
  public:
-  FieldStatistics(StatisticsSpec spec, const Grid& grid);
+  // local: the cells of this rank's block, whose sums it holds; zero: the whole grid.
+  FieldStatistics(StatisticsSpec spec, const Grid& grid, std::array<int, 3> local = {});
   const StatisticsSpec& spec() const { return spec_; }
   bool enabled() const { return spec_.enabled; }
 
@@ -92,6 +97,9 @@ class FieldStatistics {
   void sample(const VelocityField& u, const Field& p, const Field* nu_t, double time, std::int64_t step);
 
   const MomentSums& sums() const { return sums_; }
+  const std::array<int, 3>& local() const { return n_; }
+  // The sums are the whole grid's (profiles, VTK fields and mean() need that).
+  bool whole() const { return n_ == std::array<int, 3>{grid_.n(0), grid_.n(1), grid_.n(2)}; }
   MomentSums& sums() { return sums_; }  // checkpoint restore
   // Time mean of quantity q at cell (i, j, k); covariances for the products (q >= uu). 0 before the first sample.
   double mean(Moment q, int i, int j, int k) const;
@@ -113,6 +121,7 @@ class FieldStatistics {
   }
   StatisticsSpec spec_;
   Grid grid_;
+  std::array<int, 3> n_;  // cells of the sums
   std::size_t nx_, ny_;
   MomentSums sums_;
 };

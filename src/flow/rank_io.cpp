@@ -226,4 +226,98 @@ void scatter_state(const FlowSolver* whole, FlowSolver& s) {
   st.dt = times[1];
 }
 
+namespace {
+
+// Copy the moment sums of global box `b` to or from `buf` from `at` (moment slowest, then k, j, i),
+// the sums stored over the cells [offset, offset + n) in i-fastest order. Returns the new position.
+template <bool Pack, class Sums>
+std::size_t copy_sums(Sums& sums, const std::array<int, 3>& offset, const std::array<int, 3>& n, const GlobalBox& b,
+                      std::vector<double>& buf, std::size_t at) {
+  for (auto& v : sums.sum)
+    for (int k = b.lo[2]; k < b.hi[2]; ++k)
+      for (int j = b.lo[1]; j < b.hi[1]; ++j)
+        for (int i = b.lo[0]; i < b.hi[0]; ++i, ++at) {
+          const std::size_t c = static_cast<std::size_t>(i - offset[0]) +
+                                static_cast<std::size_t>(n[0]) *
+                                    (static_cast<std::size_t>(j - offset[1]) +
+                                     static_cast<std::size_t>(n[1]) * static_cast<std::size_t>(k - offset[2]));
+          if constexpr (Pack)
+            buf[at] = v[c];
+          else
+            v[c] = buf[at];
+        }
+  return at;
+}
+
+GlobalBox interior_of(const Block& b) {
+  GlobalBox box;
+  for (int d = 0; d < 3; ++d) box.lo[d] = b.offset[d], box.hi[d] = b.offset[d] + b.local[d];
+  return box;
+}
+
+const Communicator& communicator_of(const Block& b) {
+  if (!b.reducer.communicator()) throw RuntimeError("flow: gather_statistics/scatter_statistics on one rank");
+  return *b.reducer.communicator();
+}
+
+}  // namespace
+
+void gather_statistics(const FieldStatistics& mine, const Block& b, FieldStatistics* whole) {
+  if (!mine.enabled()) return;
+  const Communicator& c = communicator_of(b);
+  if (c.rank == 0 && (!whole || !whole->whole()))
+    throw RuntimeError("flow: gather_statistics without the whole grid's statistics on rank 0");
+  const GlobalBox box = interior_of(b);
+  const std::vector<GlobalBox> boxes = boxes_on_root(c, box);
+  std::vector<double> send(static_cast<std::size_t>(moment_count * box.size()));
+  copy_sums<true>(mine.sums(), b.offset, b.local, box, send, 0);
+  std::vector<int> counts;
+  for (const auto& bx : boxes) counts.push_back(static_cast<int>(moment_count * bx.size()));
+  const std::vector<int> displ = displacements(counts);
+  std::vector<double> recv(c.rank == 0 ? static_cast<std::size_t>(displ.back() + counts.back()) : 0);
+  MPI_Gatherv(send.data(), static_cast<int>(send.size()), MPI_DOUBLE, recv.data(), counts.data(), displ.data(),
+              MPI_DOUBLE, 0, c.comm);
+  if (c.rank != 0) return;
+  MomentSums& to = whole->sums();
+  for (int r = 0; r < c.size; ++r)
+    copy_sums<false>(to, {0, 0, 0}, whole->local(), boxes[static_cast<std::size_t>(r)], recv,
+                     static_cast<std::size_t>(displ[static_cast<std::size_t>(r)]));
+  to.weight = mine.sums().weight;
+  to.samples = mine.sums().samples;
+  to.last_time = mine.sums().last_time;
+  to.started = mine.sums().started;
+}
+
+void scatter_statistics(const FieldStatistics* whole, const Block& b, FieldStatistics& mine) {
+  if (!mine.enabled()) return;
+  const Communicator& c = communicator_of(b);
+  if (c.rank == 0 && (!whole || !whole->whole()))
+    throw RuntimeError("flow: scatter_statistics without the whole grid's statistics on rank 0");
+  const GlobalBox box = interior_of(b);
+  const std::vector<GlobalBox> boxes = boxes_on_root(c, box);
+  std::vector<int> counts;
+  for (const auto& bx : boxes) counts.push_back(static_cast<int>(moment_count * bx.size()));
+  const std::vector<int> displ = displacements(counts);
+  std::vector<double> send(c.rank == 0 ? static_cast<std::size_t>(displ.back() + counts.back()) : 0);
+  if (c.rank == 0)
+    for (int r = 0; r < c.size; ++r)
+      copy_sums<true>(whole->sums(), {0, 0, 0}, whole->local(), boxes[static_cast<std::size_t>(r)], send,
+                      static_cast<std::size_t>(displ[static_cast<std::size_t>(r)]));
+  std::vector<double> recv(static_cast<std::size_t>(moment_count * box.size()));
+  MPI_Scatterv(send.data(), counts.data(), displ.data(), MPI_DOUBLE, recv.data(), static_cast<int>(recv.size()),
+               MPI_DOUBLE, 0, c.comm);
+  MomentSums& to = mine.sums();
+  copy_sums<false>(to, b.offset, b.local, box, recv, 0);
+  double scalars[3] = {0, 0, 0};
+  std::int64_t samples = 0;
+  if (c.rank == 0) {
+    const MomentSums& from = whole->sums();
+    scalars[0] = from.weight, scalars[1] = from.last_time, scalars[2] = from.started ? 1.0 : 0.0;
+    samples = from.samples;
+  }
+  MPI_Bcast(scalars, 3, MPI_DOUBLE, 0, c.comm);
+  MPI_Bcast(&samples, 1, MPI_INT64_T, 0, c.comm);
+  to.weight = scalars[0], to.last_time = scalars[1], to.started = scalars[2] != 0.0, to.samples = samples;
+}
+
 }  // namespace fast::flow

@@ -14,12 +14,15 @@
 //   scatter_state  the inverse: every rank's block, ghosts included, from rank 0's whole-grid
 //                  state (a ghost that stands for a neighbour's cell gets that cell's value, as a
 //                  halo exchange would give it).
-// Both are collective over the solver's decomposition; with one rank they are never needed (the
+//   gather_statistics / scatter_statistics   the same for the time-averaging sums of [statistics]
+//                  (interior cells only).
+// All are collective over the solver's decomposition; with one rank they are never needed (the
 // solver is the whole grid), and calling them is an error.
 
 #include <functional>
 #include <string>
 
+#include "flow/field_statistics.hpp"
 #include "flow/solver.hpp"
 
 namespace fast::flow {
@@ -52,5 +55,11 @@ void gather_state(const FlowSolver& distributed, FlowSolver* whole);
 // Collective: set every rank's block of `distributed` (ghosts included), step, time and Δt from
 // `whole` on rank 0 (null on the other ranks).
 void scatter_state(const FlowSolver* whole, FlowSolver& distributed);
+// Collective: the time-averaging sums of every rank's block (`mine`, the cells of `block`) into
+// `whole` on rank 0 (the whole grid's statistics; null elsewhere), with rank 0's weight, sample
+// count and sample time (the same on every rank). Nothing when the statistics are disabled.
+void gather_statistics(const FieldStatistics& mine, const Block& block, FieldStatistics* whole);
+// Collective: the inverse, every rank's block of the sums and the scalars from rank 0's `whole`.
+void scatter_statistics(const FieldStatistics* whole, const Block& block, FieldStatistics& mine);
 
 }  // namespace fast::flow

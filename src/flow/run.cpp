@@ -327,7 +327,6 @@ void check_several_ranks(const FlowCase& c, int ranks) {
   const std::string why = fmt::format(" on {} MPI ranks (they run on one rank so far)", ranks);
   if (c.immersed.forces.surface_check)
     throw InputError(ErrorContext{.key = "forces.surface_check", .value = "true", .expected = "false" + why});
-  if (c.statistics.enabled) throw InputError(ErrorContext{.key = "statistics", .expected = "no [statistics]" + why});
 }
 
 }  // namespace
@@ -364,15 +363,24 @@ RunResult run_flow_case(const RunOptions& opt) {
       whole->set_eddy_viscosity(std::make_unique<VremanModel>(c.immersed.les.vreman));
   }
   const FlowSolver& io = whole ? *whole : solver;  // what rank 0 writes
+  ImmersedSetup imm = setup_immersed(c.immersed, solver);
+  // time averages ([statistics]) of this rank's block; several ranks: rank 0's whole-grid copy writes
+  FieldStatistics statistics(c.statistics, c.grid, solver.block().local);
+  std::unique_ptr<FieldStatistics> whole_statistics;
+  if (whole) whole_statistics = std::make_unique<FieldStatistics>(c.statistics, c.grid);
+  FieldStatistics& io_statistics = whole_statistics ? *whole_statistics : statistics;
+  auto gather_statistics_now = [&] {
+    if (ranks.several()) gather_statistics(statistics, solver.block(), whole_statistics.get());
+  };
   auto gather = [&] {
     if (ranks.several()) gather_state(solver, whole.get());
+    gather_statistics_now();
   };
-  ImmersedSetup imm = setup_immersed(c.immersed, solver);
-  FieldStatistics statistics(c.statistics, c.grid);  // time averages ([statistics])
   if (opt.restart) {
     if (ranks.several()) {
-      ranks.on_root([&] { read_checkpoint(checkpoint, *whole, &statistics); });
+      ranks.on_root([&] { read_checkpoint(checkpoint, *whole, &io_statistics); });
       scatter_state(whole.get(), solver);
+      scatter_statistics(whole_statistics.get(), solver.block(), statistics);
     } else {
       read_checkpoint(checkpoint, solver, &statistics);
     }
@@ -391,7 +399,7 @@ RunResult run_flow_case(const RunOptions& opt) {
   Outputs out;
   ranks.on_root([&] {
     cfg.write_resolved(dir / "case.resolved.toml");
-    out = open_outputs(c, imm, statistics, force_reference, dir, opt.restart ? &solver.state() : nullptr);
+    out = open_outputs(c, imm, io_statistics, force_reference, dir, opt.restart ? &solver.state() : nullptr);
   });
   if (!ranks.root()) out = open_outputs(c, imm, statistics, force_reference, dir, nullptr, false);
   auto& st = solver.state();
@@ -455,6 +463,10 @@ RunResult run_flow_case(const RunOptions& opt) {
     }
     return false;
   };
+  auto write_tables_now = [&] {  // the profile of [statistics] from the sums of this step
+    gather_statistics_now();
+    return guarded_write([&] { write_tables(out); });
+  };
   StepLimits lim = solver.limits();  // of the current velocity; recomputed once after each step
   while (st.time < t_end - eps) {
     if (c.time.max_steps > 0 && st.step >= c.time.max_steps) break;
@@ -485,14 +497,14 @@ RunResult run_flow_case(const RunOptions& opt) {
     if (ck_steps || agreed_wall() - last_checkpoint_wall > c.output.checkpoint_wall_interval) {
       // tables before the checkpoint: a kill between the two leaves rows past the older checkpoint,
       // which a restart drops and writes again; the other order would lose rows
-      if (!guarded_write([&] { write_tables(out); })) break;
+      if (!write_tables_now()) break;
       last_table_wall = agreed_wall();
       gather();
-      if (!guarded_write([&] { write_checkpoint(checkpoint, io, &statistics); })) break;
+      if (!guarded_write([&] { write_checkpoint(checkpoint, io, &io_statistics); })) break;
       last_checkpoint_wall = agreed_wall();
       last_checkpoint_step = st.step;
     } else if (agreed_wall() - last_table_wall > 10.0) {
-      if (!guarded_write([&] { write_tables(out); })) break;
+      if (!write_tables_now()) break;
       last_table_wall = agreed_wall();
     }
     if (progress)
@@ -519,10 +531,10 @@ RunResult run_flow_case(const RunOptions& opt) {
       guarded_write([&] { write_fields(c, io, imm, out); });
     }
   }
-  guarded_write([&] { write_tables(out); });
+  write_tables_now();
   if (failure.empty()) {
     gather();
-    guarded_write([&] { write_checkpoint(checkpoint, io, &statistics); });
+    guarded_write([&] { write_checkpoint(checkpoint, io, &io_statistics); });
   }
   const double final_energy = solver.kinetic_energy(), final_divergence = solver.max_divergence();
   result.steps = st.step - start_step;

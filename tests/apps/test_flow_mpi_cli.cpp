@@ -328,6 +328,32 @@ TEST(FlowMpiCli, DynamicVremanChannelOn124RanksEqualsOneRankAndRestarts) {
   fs::remove_all(dir);
 }
 
+// [statistics] on blocks: the channel's mean profile and Reynolds stresses (profile_y.csv) and the
+// checkpoint's sums on 2 and 4 ranks are the one-rank run's; the averages go on across a restart
+// from 2 ranks to 1 (the sums travel through rank 0's whole-grid copy).
+TEST(FlowMpiCli, ChannelStatisticsOn124RanksEqualOneRankAndRestart) {
+  const std::string text = std::string(channel) + "\n[statistics]\nstart_s = 0.2\n";
+  const fs::path dir = fresh_dir("statistics");
+  write_case(dir, text);
+  for (int ranks : {1, 2, 4}) {
+    const auto r = run_flow(dir, ranks, "-o out" + std::to_string(ranks));
+    ASSERT_EQ(r.code, 0) << ranks << " ranks: " << r.err;
+  }
+  const fs::path profile = fs::path("statistics") / "profile_y.csv";
+  ASSERT_TRUE(fs::exists(dir / "out1" / profile));
+  EXPECT_GT(read_csv(dir / "out1" / profile).rows.back()[12], 5.0);  // samples
+  for (int ranks : {2, 4}) {
+    SCOPED_TRACE(std::to_string(ranks) + " ranks");
+    expect_tables_close(dir / ("out" + std::to_string(ranks)) / profile, dir / "out1" / profile);
+    expect_states_close(dir / ("out" + std::to_string(ranks)) / "checkpoint.bin", dir / "out1" / "checkpoint.bin");
+  }
+  ASSERT_EQ(run_flow(dir, 2, "-o half2 --set time.max_steps=10").code, 0);
+  const auto r = run_flow(dir, 1, "-o half2 --restart");
+  ASSERT_EQ(r.code, 0) << r.err;
+  expect_tables_close(dir / "half2" / profile, dir / "out1" / profile);
+  fs::remove_all(dir);
+}
+
 // Checkpoint after 10 steps on 2 ranks, restart to step 20 on 1 and on 4 ranks; checkpoint on 1
 // rank, restart on 2: every final state is the uninterrupted one-rank run's to round-off, and a
 // restart on the 2 ranks that wrote the checkpoint is the uninterrupted 2-rank run bit for bit.
@@ -458,11 +484,10 @@ TEST(FlowMpiCli, BadInputOnSeveralRanksIsOneLineAndWritesNothing) {
     std::string case_file = "case.toml";
   };
   const std::string sphere = std::string(FAST_SOURCE_DIR) + "/examples/validation/sphere-re100/case.toml";
-  for (const Bad& bad :
-       {Bad{"--set grid.x.colls=3", "grid.x.colls", 2},
-        Bad{"--set forces.surface_check=true", "forces.surface_check", 2, sphere},
-        Bad{"--set statistics.every=2", "statistics", 2}, Bad{"--ranks-layout 3x1", "parallel.pencils", 2},
-        Bad{"--ranks-layout 2by1", "--ranks-layout", 2}, Bad{"--restart", "--restart", 2}}) {
+  for (const Bad& bad : {Bad{"--set grid.x.colls=3", "grid.x.colls", 2},
+                         Bad{"--set forces.surface_check=true", "forces.surface_check", 2, sphere},
+                         Bad{"--ranks-layout 3x1", "parallel.pencils", 2},
+                         Bad{"--ranks-layout 2by1", "--ranks-layout", 2}, Bad{"--restart", "--restart", 2}}) {
     SCOPED_TRACE(bad.args);
     for (int rank : {0, 1}) fs::remove(dir / ("rc." + std::to_string(rank)));
     const auto r = run_cli(dir,

@@ -1,8 +1,8 @@
 // The outputs' side of a run on several ranks (flow/rank_io.hpp, flow/probes.hpp) on 1-4 ranks:
 // gather_state tiles the whole ghosted arrays exactly (every stored value, domain-face ghosts
 // included, is the tag of the global cell it stands for), scatter_state gives every rank its block
-// with all ghosts, and the probe shares summed over the ranks are bitwise the whole-grid sample;
-// rank 0's decisions and errors reach every rank.
+// with all ghosts, the statistics' sums travel the same way, and the probe shares summed over the ranks are bitwise the
+// whole-grid sample; rank 0's decisions and errors reach every rank.
 #include <gtest/gtest.h>
 #include <mpi.h>
 
@@ -98,6 +98,55 @@ TEST(MpiRankIo, GatherTilesTheWholeArraysAndScatterFillsEveryGhost) {
         << "rank " << ranks.rank();
     EXPECT_EQ(dist.state().step, 23);
   }
+}
+
+// The time-averaging sums of every block tile rank 0's whole-grid sums (each value the tag of its
+// moment and global cell), the scalars are rank 0's, and the scatter gives each block its part back.
+TEST(MpiRankIo, StatisticsGatherAndScatterTileTheWholeGrid) {
+  const RankGroup ranks;
+  if (!ranks.several()) GTEST_SKIP() << "one rank: the statistics are the whole grid's";
+  const Grid g({axis(6, 1.0, true, 0.0), axis(7, 2.0, false, 0.3), axis(5, 1.5, true, 0.0)});
+  const FlowSolver dist(g, mixed_boundaries(), SolverSettings{});
+  const Block& b = dist.block();
+  StatisticsSpec spec;
+  spec.enabled = true;
+  FieldStatistics mine(spec, g, b.local);
+  std::unique_ptr<FieldStatistics> whole;
+  if (ranks.root()) whole = std::make_unique<FieldStatistics>(spec, g);
+  const auto each_cell = [&](auto f) {
+    for (int m = 0; m < moment_count; ++m)
+      for (int k = 0; k < b.n(2); ++k)
+        for (int j = 0; j < b.n(1); ++j)
+          for (int i = 0; i < b.n(0); ++i)
+            f(m, static_cast<std::size_t>(i + b.n(0) * (j + b.n(1) * k)), b.offset[0] + i, b.offset[1] + j,
+              b.offset[2] + k);
+  };
+  each_cell([&](int m, std::size_t c, int i, int j, int k) { mine.sums().sum[m][c] = tag(m, i, j, k, 1.0); });
+  mine.sums().weight = 0.5, mine.sums().samples = 7, mine.sums().last_time = 2.5, mine.sums().started = true;
+  gather_statistics(mine, b, whole.get());
+  if (ranks.root()) {
+    int bad = 0;
+    for (int m = 0; m < moment_count; ++m)
+      for (int k = 0; k < 5; ++k)
+        for (int j = 0; j < 7; ++j)
+          for (int i = 0; i < 6; ++i)
+            bad += whole->sums().sum[m][static_cast<std::size_t>(i + 6 * (j + 7 * k))] != tag(m, i, j, k, 1.0);
+    EXPECT_EQ(bad, 0);
+    EXPECT_EQ(whole->sums().samples, 7);
+    EXPECT_EQ(whole->sums().weight, 0.5);
+    for (auto& v : whole->sums().sum)
+      for (double& x : v) x = -x;
+    whole->sums().samples = 9, whole->sums().weight = 0.75, whole->sums().last_time = 3.0;
+  }
+  gather_statistics(FieldStatistics(StatisticsSpec{}, g, b.local), b, whole.get());  // disabled: nothing
+  scatter_statistics(whole.get(), b, mine);
+  int bad = 0;
+  each_cell([&](int m, std::size_t c, int i, int j, int k) { bad += mine.sums().sum[m][c] != tag(m, i, j, k, -1.0); });
+  EXPECT_EQ(bad, 0) << "rank " << ranks.rank();
+  EXPECT_EQ(mine.sums().samples, 9);
+  EXPECT_EQ(mine.sums().weight, 0.75);
+  EXPECT_EQ(mine.sums().last_time, 3.0);
+  EXPECT_TRUE(mine.sums().started);
 }
 
 // The shares of every rank summed (as fast-flow sums them) are the whole grid's sample bit for
