@@ -20,6 +20,7 @@ using units::rad_to_deg;
 namespace {
 constexpr const char* kManikin = "demo-jumper";
 constexpr const char* kTest = "demo";
+constexpr const char* kFullTest = "demo-full";  // with pitch-rate runs (--full)
 
 nlohmann::json opt_number(double x) {
   return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
@@ -53,11 +54,13 @@ nlohmann::json run_demo(const DemoOptions& o) {
   }
 
   // 2. The aerodynamic test (kept when it exists).
+  const char* test_name = o.full ? kFullTest : kTest;
   bool have_test = false;
-  for (const auto& t : aero::list_tests(db_file)) have_test = have_test || t.name == kTest;
+  for (const auto& t : aero::list_tests(db_file)) have_test = have_test || t.name == test_name;
   if (!have_test) {
     aero::TestSpec spec;
-    spec.name = kTest;
+    spec.name = test_name;
+    if (o.full) spec.rates = o.rates, spec.rate_alpha = o.rate_alpha;
     spec.manikin = kManikin;
     spec.alpha = o.alpha;
     spec.beta = "0";
@@ -66,9 +69,9 @@ nlohmann::json run_demo(const DemoOptions& o) {
     spec.grid = o.grid;
     spec.flow.flow_lengths = o.flow_lengths;
     auto t = aero::create_test(db_file, spec);
-    log::info("demo: test '{}': {} runs, about {} cells each", kTest, t.runs.size(), t.geometry.estimated_cells());
+    log::info("demo: test '{}': {} runs, about {} cells each", test_name, t.runs.size(), t.geometry.estimated_cells());
   } else {
-    log::info("demo: resuming test '{}'", kTest);
+    log::info("demo: resuming test '{}'", test_name);
   }
 
   // 3. The CFD runs.
@@ -76,17 +79,17 @@ nlohmann::json run_demo(const DemoOptions& o) {
   ro.jobs = o.jobs;
   ro.threads = o.threads;
   if (!o.solver.empty()) ro.solver.program = o.solver;
-  aero::run_test(db_file, kTest, ro);
+  aero::run_test(db_file, test_name, ro);
   if (stop_requested())
     throw RuntimeError("interrupted: every run is complete or resumable; run the same `fast demo` again to continue");
 
   // 4. Fits, dynamics and the report.
-  TestReport rep = write_test_report(db_file, kTest, {.out_dir = o.out_dir / "report"});
+  TestReport rep = write_test_report(db_file, test_name, {.out_dir = o.out_dir / (o.full ? "report-full" : "report")});
 
   nlohmann::json s;
   s["manikin"] = {{"name", kManikin}, {"stature_m", o.stature_m}, {"mass_kg", o.mass_kg},
                   {"sex", "male"},    {"pose", o.pose},           {"equipment", o.equipment}};
-  s["test"] = {{"name", kTest},          {"alpha_deg", o.alpha}, {"beta_deg", 0}, {"airspeed_m_s", o.airspeed_m_s},
+  s["test"] = {{"name", test_name},      {"alpha_deg", o.alpha}, {"beta_deg", 0}, {"airspeed_m_s", o.airspeed_m_s},
                {"reynolds", o.reynolds}, {"grid", o.grid}};
   s["database"] = db_file.string();
   s["aero_model"] = rep.aero_model.string();
@@ -109,6 +112,16 @@ nlohmann::json run_demo(const DemoOptions& o) {
     s["terminal_velocity_m_s"] = {{"sea_level", opt_number(rep.terminal.at(0).airspeed_m_s)},
                                   {"3000m", opt_number(rep.terminal.at(1).airspeed_m_s)}};
     s["modes"] = {{"longitudinal", dynamics::modes_json(a.longitudinal)}, {"lateral", dynamics::modes_json(a.lateral)}};
+    if (rep.paper_analysis) {  // --full: the rate derivatives from CFD, and the modes without them
+      nlohmann::json rates;
+      for (std::size_t k = 0; k < dynamics::rate_count; ++k)
+        rates[dynamics::rate_nondimensional_keys[k]] = a.model.rates[k].value;
+      s["rate_derivatives"] = {
+          {"values", rates}, {"rates", o.rates}, {"rate_alpha_deg", o.rate_alpha}, {"source", a.model.rates_source}};
+      const auto& pa = *rep.paper_analysis;
+      s["modes_paper_damping"] = {{"longitudinal", dynamics::modes_json(pa.longitudinal)},
+                                  {"lateral", dynamics::modes_json(pa.lateral)}};
+    }
     const double v = rep.terminal.at(0).airspeed_m_s;
     s["plausibility"] = {
         {"published_belly_to_earth_m_s", kPublishedBellyToEarthSpeed_m_s},
@@ -173,15 +186,27 @@ std::string format_demo_summary(const nlohmann::json& s) {
           s["plausibility"]["drag_area_m2"].get<double>(), s["plausibility"]["mass_kg"].get<double>(),
           s["plausibility"]["published_drag_area_m2"].get<double>(),
           s["plausibility"]["drag_area_deviation_percent"].get<double>());
-    for (const char* block : {"longitudinal", "lateral"}) {
-      for (const auto& m : s["modes"][block]["modes"]) {
-        std::string ev = fmt::format("{:.4g}", m["eigenvalue"]["re"].get<double>());
-        double im = m["eigenvalue"]["im"].get<double>();
-        if (im != 0) ev += fmt::format(" ± {:.4g}i", std::abs(im));
-        out += fmt::format("  {:<12} {:<28} {} 1/s\n", block, m["name"].get<std::string>(), ev);
-        block = "";
-      }
+    const bool full = s.contains("rate_derivatives");
+    if (full) {
+      const auto& r = s["rate_derivatives"]["values"];
+      out += fmt::format("  damping      from CFD ({} at alpha {} deg): Cmq = {:.3f}, CXq = {:.3f}, CZq = {:.3f}\n",
+                         s["rate_derivatives"]["rates"].get<std::string>(),
+                         s["rate_derivatives"]["rate_alpha_deg"].get<std::string>(), r["Cmq"].get<double>(),
+                         r["CXq"].get<double>(), r["CZq"].get<double>());
     }
+    auto modes = [&](const nlohmann::json& set, const std::string& tag) {
+      for (const char* block : {"longitudinal", "lateral"}) {
+        for (const auto& m : set[block]["modes"]) {
+          std::string ev = fmt::format("{:.4g}", m["eigenvalue"]["re"].get<double>());
+          double im = m["eigenvalue"]["im"].get<double>();
+          if (im != 0) ev += fmt::format(" ± {:.4g}i", std::abs(im));
+          out += fmt::format("  {:<12} {:<28} {} 1/s{}\n", block, m["name"].get<std::string>(), ev, tag);
+          block = "";
+        }
+      }
+    };
+    modes(s["modes"], full ? " (CFD damping)" : "");
+    if (full) modes(s["modes_paper_damping"], " (paper-style: M_q = 0)");
   } else {
     out += "  trim         none found in the tested range (see the report's notes)\n";
     const auto& tv = s["terminal_velocity_m_s"];

@@ -87,3 +87,39 @@ TEST(Demo, SummaryKeysAndValuesAgreeWithTheDynamicsModule) {
   const nlohmann::json again = report::run_demo(o);
   EXPECT_EQ(again["trim"], s["trim"]);
 }
+
+// `fast demo --full`: pitch-rate runs beside the static ones (a fake solver whose rate derivatives
+// are known: C_mq = −0.6, C_Xq = 0.1, C_Zq = −0.3, lateral ones 0). summary.json carries the fitted
+// derivatives (the fake's, to the fit's round-off), the modes with that damping (those of the
+// dynamics module's analysis of the exported model, what `fast dynamics` prints) and the modes
+// with the paper-style damping beside them; the pitch oscillation is more damped with C_mq < 0.
+TEST(Demo, FullAddsPitchRateRunsAndTheirDamping) {
+  const auto dir = aero_test::scratch("demo-full");
+  report::DemoOptions o = tiny(dir);
+  o.full = true;
+  o.rate_alpha = "110";
+  o.solver = aero_test::write_fake_rate_solver(dir / "bin", 1.0, 110.0, 0.01, {0.1, -0.3, -0.6, 0, 0, 0, 0, 0, 0});
+  const nlohmann::json s = report::run_demo(o);
+  EXPECT_EQ(s["test"]["name"], "demo-full");
+  ASSERT_TRUE(s.contains("rate_derivatives")) << s.dump(2);
+  const auto& r = s["rate_derivatives"]["values"];
+  EXPECT_NEAR(r["Cmq"].get<double>(), -0.6, 0.01);
+  EXPECT_NEAR(r["CXq"].get<double>(), 0.1, 0.01);
+  EXPECT_NEAR(r["CZq"].get<double>(), -0.3, 0.01);
+  const dynamics::DynamicsAnalysis a =
+      dynamics::analyze_model(dynamics::load_aero_model_file(s["aero_model"].get<std::string>()));
+  const nlohmann::json aj = dynamics::analysis_json(a);
+  EXPECT_EQ(s["modes"]["longitudinal"], aj["longitudinal"]);
+  ASSERT_TRUE(s.contains("modes_paper_damping"));
+  EXPECT_NE(s["modes_paper_damping"]["longitudinal"], s["modes"]["longitudinal"]);
+  // the least damped longitudinal mode: its real part is lower with the CFD damping
+  auto least_damped = [](const nlohmann::json& modes) {
+    double re = -1e300;
+    for (const auto& m : modes["modes"]) re = std::max(re, m["eigenvalue"]["re"].get<double>());
+    return re;
+  };
+  EXPECT_LT(least_damped(s["modes"]["longitudinal"]), least_damped(s["modes_paper_damping"]["longitudinal"]));
+  const std::string text = report::format_demo_summary(s);
+  EXPECT_NE(text.find("Cmq = -0.600"), std::string::npos) << text;
+  EXPECT_NE(text.find("(paper-style: M_q = 0)"), std::string::npos) << text;
+}

@@ -72,6 +72,11 @@ void setup_demo(CLI::App& root) {
   c->add_option("--re", o->reynolds, "Reynolds number V c / nu (c: reference length)")->capture_default_str();
   c->add_option("--flow-lengths", o->flow_lengths, "Simulated time per run, in body lengths of flow")
       ->capture_default_str();
+  c->add_flag("--full", o->full,
+              "Add pitch-rate runs (q^ = +-0.05 at alpha 100 and 110 deg): the pitch damping from CFD; 11 runs, "
+              "about twice the time");
+  c->add_option("--rate-alpha", o->rate_alpha, "With --full: the alpha of the pitch-rate runs, deg (of --alpha)")
+      ->capture_default_str();
   c->add_option("--jobs", o->jobs, "Concurrent runs")->capture_default_str()->check(CLI::PositiveNumber);
   c->add_option("--threads", o->threads, "Solver threads per run")->capture_default_str()->check(CLI::PositiveNumber);
   c->add_option("--stature", o->stature_m, "Stature of the manikin, m")->capture_default_str();
