@@ -91,6 +91,13 @@ void run_and_compare(const std::string& name, const Grid& g, const BoundarySet& 
   EXPECT_NEAR(s.max_speed(), ref.max_speed(), 1e-12 * ref.max_speed()) << name;
 }
 
+// A sphere of radius 0.4 m centred at (1, 1, 1) m, the body that spans every rank's block.
+std::vector<ImmersedBody> ball() {
+  fast::flow::BodyPlacement at;
+  at.transform.translation = fast::Vec3<fast::frame::Cfd>(Eigen::Vector3d(1.0, 1.0, 1.0));
+  return {place_body("ball", fast::mesh::uv_sphere<fast::frame::Body>(Eigen::Vector3d::Zero(), 0.4, 16, 32), at)};
+}
+
 }  // namespace
 
 TEST(MpiSolver, TaylorGreenMatchesTheWholeGrid) {
@@ -160,10 +167,7 @@ TEST(MpiSolver, ImmersedBodySpanningRanksMatchesTheWholeGrid) {
     SolverSettings whole = st;
     whole.single_rank = true;
     FlowSolver s(g, bc, st), ref(g, bc, whole);
-    fast::flow::BodyPlacement at;
-    at.transform.translation = fast::Vec3<fast::frame::Cfd>(Eigen::Vector3d(1.0, 1.0, 1.0));
-    const std::vector<ImmersedBody> bodies{
-        place_body("ball", fast::mesh::uv_sphere<fast::frame::Body>(Eigen::Vector3d::Zero(), 0.4, 16, 32), at)};
+    const std::vector<ImmersedBody> bodies = ball();
     const SolidMask mask = build_solid_mask(g, bodies);
     for (FlowSolver* x : {&s, &ref}) {
       auto forcing = std::make_unique<DirectForcing>(g, bodies, mask, &x->block());
@@ -260,10 +264,7 @@ TEST(MpiSolver, SubgridModelsMatchTheWholeGrid) {
     SolverSettings whole = st;
     whole.single_rank = true;
     FlowSolver s(g, bc, st), ref(g, bc, whole);
-    fast::flow::BodyPlacement at;
-    at.transform.translation = fast::Vec3<fast::frame::Cfd>(Eigen::Vector3d(1.0, 1.0, 1.0));
-    const std::vector<ImmersedBody> bodies{
-        place_body("ball", fast::mesh::uv_sphere<fast::frame::Body>(Eigen::Vector3d::Zero(), 0.4, 16, 32), at)};
+    const std::vector<ImmersedBody> bodies = ball();
     const SolidMask mask = run.body ? build_solid_mask(g, bodies) : SolidMask{};
     std::vector<const VremanModel*> models;
     for (FlowSolver* x : {&s, &ref}) {
