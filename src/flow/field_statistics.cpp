@@ -203,7 +203,6 @@ void FieldStatistics::write_profile(const std::filesystem::path& folder, double 
 std::vector<VtkCellField> FieldStatistics::vtk_fields(double density) const {
   std::vector<VtkCellField> f;
   if (!spec_.enabled || !(sums_.weight > 0.0)) return f;
-  if (!whole()) throw RuntimeError("flow: statistics fields written from a block's sums (gather_statistics first)");
   auto wanted = [&](const char* name) {
     return std::find(spec_.vtk_fields.begin(), spec_.vtk_fields.end(), name) != spec_.vtk_fields.end();
   };

@@ -98,7 +98,7 @@ class FieldStatistics {
 
   const MomentSums& sums() const { return sums_; }
   const std::array<int, 3>& local() const { return n_; }
-  // The sums are the whole grid's (profiles, VTK fields and mean() need that).
+  // The sums are the whole grid's (the profiles need that; mean() and the VTK fields are per cell of the sums).
   bool whole() const { return n_ == std::array<int, 3>{grid_.n(0), grid_.n(1), grid_.n(2)}; }
   MomentSums& sums() { return sums_; }  // checkpoint restore
   // Time mean of quantity q at cell (i, j, k); covariances for the products (q >= uu). 0 before the first sample.
@@ -112,7 +112,8 @@ class FieldStatistics {
   void write_profile(const std::filesystem::path& folder, double density) const;
   // The mean fields for the VTK output (empty before the first sample): mean_velocity (m/s),
   // mean_pressure (Pa), reynolds_normal (<u'u'>, <v'v'>, <w'w'>), reynolds_shear (<u'v'>, <u'w'>,
-  // <v'w'>) (m^2/s^2, time covariances per cell), mean_nu_t (m^2/s), as selected by vtk_fields.
+  // <v'w'>) (m^2/s^2, time covariances per cell), mean_nu_t (m^2/s), as selected by vtk_fields;
+  // over the cells of the sums (a rank's block: its piece of a .pvtr).
   std::vector<VtkCellField> vtk_fields(double density) const;
 
  private:

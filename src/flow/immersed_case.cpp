@@ -149,7 +149,8 @@ ImmersedSetup setup_immersed(const ImmersedCase& c, FlowSolver& solver) {
       log::info("body '{}': {} solid cells", s.bodies[b].name, s.mask.solid_cells_per_body[b]);
     const BoundarySet& bc = solver.boundaries();
     if (c.forces.surface_check) {
-      auto hook = std::make_unique<BalancedDirectForcing>(solver.grid(), bc, solver.settings().nu, s.bodies, s.mask);
+      auto hook = std::make_unique<BalancedDirectForcing>(solver.grid(), bc, solver.settings().nu, s.bodies, s.mask,
+                                                          &solver.block());
       hook->set_frame(solver.grid(), bc.frame, bc.free_stream());
       s.surface_check = hook.get();
       solver.set_forcing(std::move(hook));

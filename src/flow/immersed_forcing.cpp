@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "flow/poisson.hpp"
+#include "flow/poisson_pencil.hpp"
 #include "flow/projection.hpp"
 #include "flow/rk3.hpp"
 #include "flow/rotating_frame.hpp"
@@ -112,8 +113,11 @@ namespace {
 // SurfaceStress::momentum_balance: for every solid face of component a (body b) and every side of
 // its control volume whose neighbour control volume (same component, along e) is not body b's,
 // the momentum rate through that side as the momentum kernels compute it, added to body b.
+// The solid faces of the box of `n` cells from global cell `lo` (a rank's block) are visited; u, p
+// and nuf hold that box (local index = global − lo, one ghost layer valid).
 void balance_loads(const Grid& g, const std::vector<ImmersedBody>& bodies, const SolidMask& mask,
-                   const VelocityField& u, const Field& p, double nu, const Field* nuf, std::vector<SurfaceLoad>& out) {
+                   const VelocityField& u, const Field& p, double nu, const Field* nuf, std::array<int, 3> lo,
+                   std::array<int, 3> n, std::vector<SurfaceLoad>& out) {
   const double* W[3] = {g.metrics[0].w(), g.metrics[1].w(), g.metrics[2].w()};
   const double* IW[3] = {g.metrics[0].iw(), g.metrics[1].iw(), g.metrics[2].iw()};
   const double* H[3] = {g.metrics[0].h(), g.metrics[1].h(), g.metrics[2].h()};
@@ -123,8 +127,9 @@ void balance_loads(const Grid& g, const std::vector<ImmersedBody>& bodies, const
     c[static_cast<std::size_t>(d)] += step;
     return c;
   };
-  auto U = [&](int comp, const Idx& c) { return u[comp](c[0], c[1], c[2]); };
-  auto NU = [&](const Idx& c) { return (*nuf)(c[0], c[1], c[2]); };
+  auto U = [&](int comp, const Idx& c) { return u[comp](c[0] - lo[0], c[1] - lo[1], c[2] - lo[2]); };
+  auto NU = [&](const Idx& c) { return (*nuf)(c[0] - lo[0], c[1] - lo[1], c[2] - lo[2]); };
+  auto P = [&](const Idx& c) { return p(c[0] - lo[0], c[1] - lo[1], c[2] - lo[2]); };
   // the mask index of a face/cell index, wrapped on periodic axes; -1 outside a bounded axis
   auto wrapped = [&](Idx c) -> std::ptrdiff_t {
     for (int d = 0; d < 3; ++d) {
@@ -139,9 +144,9 @@ void balance_loads(const Grid& g, const std::vector<ImmersedBody>& bodies, const
   };
   for (int a = 0; a < 3; ++a) {
     const auto& fb = mask.face_body[static_cast<std::size_t>(a)];
-    for (int k = 0; k < g.n(2); ++k)
-      for (int j = 0; j < g.n(1); ++j)
-        for (int i = 0; i < g.n(0); ++i) {
+    for (int k = lo[2]; k < lo[2] + n[2]; ++k)
+      for (int j = lo[1]; j < lo[1] + n[1]; ++j)
+        for (int i = lo[0]; i < lo[0] + n[0]; ++i) {
           const std::uint8_t body = fb[mask.index(i, j, k)];
           if (!body) continue;
           const Idx f{i, j, k};
@@ -205,7 +210,7 @@ void balance_loads(const Grid& g, const std::vector<ImmersedBody>& bodies, const
             const int b = (a + 1) % 3, c = (a + 2) % 3;
             const double area = W[b][f[static_cast<std::size_t>(b)]] * W[c][f[static_cast<std::size_t>(c)]];
             Eigen::Vector3d dp = Eigen::Vector3d::Zero();
-            dp[a] = -step * p(cell[0], cell[1], cell[2]) * area;
+            dp[a] = -step * P(cell) * area;
             Eigen::Vector3d where = face_position(g, a, f[0], f[1], f[2]);
             where[a] = g.axes[a].centre(cell[ia]);
             o.pressure += dp;
@@ -226,7 +231,7 @@ std::vector<SurfaceLoad> surface_loads(const Grid& g, const std::vector<Immersed
   if (method == SurfaceStress::momentum_balance) {
     std::vector<SurfaceLoad> out(bodies.size());
     for (std::size_t b = 0; b < bodies.size(); ++b) out[b].name = bodies[b].name;
-    balance_loads(g, bodies, mask, u, p, nu, nu_field, out);
+    balance_loads(g, bodies, mask, u, p, nu, nu_field, {0, 0, 0}, {g.n(0), g.n(1), g.n(2)}, out);
     return out;
   }
   std::vector<SurfaceLoad> out(bodies.size());
@@ -326,13 +331,47 @@ std::vector<SurfaceLoad> surface_loads(const Grid& g, const std::vector<Immersed
   return out;
 }
 
+std::vector<SurfaceLoad> surface_loads(const Block& block, const Grid& g, const std::vector<ImmersedBody>& bodies,
+                                       const SolidMask& mask, const VelocityField& u, const Field& p, double nu,
+                                       const Field* nu_field) {
+  check_mask(g, bodies, mask);
+  std::vector<SurfaceLoad> out(bodies.size());
+  for (std::size_t b = 0; b < bodies.size(); ++b) out[b].name = bodies[b].name;
+  balance_loads(g, bodies, mask, u, p, nu, nu_field, block.offset, block.local, out);
+  if (block.reducer.ranks() == 1) return out;
+  std::vector<double> sums;  // per body: pressure, viscous, convective, moment, area
+  for (const auto& o : out) {
+    for (const Eigen::Vector3d* v : {&o.pressure, &o.viscous, &o.convective, &o.moment})
+      for (int c = 0; c < 3; ++c) sums.push_back((*v)[c]);
+    sums.push_back(o.area);
+  }
+  block.reducer.sum(sums);
+  std::size_t at = 0;
+  for (auto& o : out) {
+    for (Eigen::Vector3d* v : {&o.pressure, &o.viscous, &o.convective, &o.moment})
+      for (int c = 0; c < 3; ++c) (*v)[c] = sums[at++];
+    o.area = sums[at++];
+  }
+  return out;
+}
+
 BalancedDirectForcing::BalancedDirectForcing(const Grid& g, const BoundarySet& bc, double nu,
-                                             const std::vector<ImmersedBody>& bodies, const SolidMask& mask)
-    : bc_(bc), block_(whole_block(g, bc)), bodies_(bodies), mask_(mask), nu_(nu), inner_(g, bodies, mask) {
-  PoissonOptions opt;
-  if (!parallel_worth(g.cells())) opt.threads = 1;
-  opt.planning = PoissonPlanning::estimate;
-  poisson_ = std::make_unique<PoissonSolver>(make_poisson_axes(g, bc_), opt);
+                                             const std::vector<ImmersedBody>& bodies, const SolidMask& mask,
+                                             const Block* block)
+    : bc_(bc),
+      block_(block ? *block : whole_block(g, bc)),
+      bodies_(bodies),
+      mask_(mask),
+      nu_(nu),
+      inner_(g, bodies, mask, block) {
+  if (block_.reducer.ranks() > 1) {
+    pencil_poisson_ = std::make_unique<PencilPoisson>(make_poisson_axes(g, bc_), block_);
+  } else {
+    PoissonOptions opt;
+    if (!parallel_worth(g.cells())) opt.threads = 1;
+    opt.planning = PoissonPlanning::estimate;
+    poisson_ = std::make_unique<PoissonSolver>(make_poisson_axes(g, bc_), opt);
+  }
   acc_.resize(bodies.size());
   removed_.assign(bodies.size(), Eigen::Vector3d::Zero());
   residual_.assign(bodies.size(), Eigen::Vector3d::Zero());
@@ -342,10 +381,33 @@ BalancedDirectForcing::BalancedDirectForcing(const Grid& g, const BoundarySet& b
 
 BalancedDirectForcing::~BalancedDirectForcing() = default;
 
+namespace {
+
+// Element-wise sum over the block's ranks of per-body vectors (in place).
+void sum_over_ranks(const Block& block, std::vector<Eigen::Vector3d>& v) {
+  if (block.reducer.ranks() == 1) return;
+  std::vector<double> flat;
+  for (const auto& x : v)
+    for (int c = 0; c < 3; ++c) flat.push_back(x[c]);
+  block.reducer.sum(flat);
+  for (std::size_t b = 0; b < v.size(); ++b)
+    for (int c = 0; c < 3; ++c) v[b][c] = flat[3 * b + static_cast<std::size_t>(c)];
+}
+
+}  // namespace
+
+void BalancedDirectForcing::set_frame(const Grid& grid, const RotatingFrame& frame, const Vec3d& v_inf) {
+  inner_.set_frame(grid, frame, v_inf);
+  frame_force_ = inner_.frame_force();
+  frame_moment_ = inner_.frame_moment();
+  sum_over_ranks(block_, frame_force_);
+  sum_over_ranks(block_, frame_moment_);
+}
+
 std::vector<Eigen::Vector3d> BalancedDirectForcing::fluxes(const Grid& g, const VelocityField& u, const Field* nuf,
                                                            std::vector<SurfaceLoad>* parts) const {
-  const Field zero({g.n(0), g.n(1), g.n(2)}, 1);
-  auto l = surface_loads(g, bodies_, mask_, u, zero, nu_, SurfaceStress::momentum_balance, nuf);
+  const Field zero(block_.local, 1);
+  auto l = surface_loads(block_, g, bodies_, mask_, u, zero, nu_, nuf);
   std::vector<Eigen::Vector3d> out;
   for (const auto& x : l) out.push_back(x.convective + x.viscous);
   if (parts) *parts = std::move(l);
@@ -379,9 +441,9 @@ void BalancedDirectForcing::apply(const Grid& g, const ForcingStage& st, Velocit
       SurfaceLoad& a = acc_[b];
       a.pressure += prev_alpha_dt_ * pressure_prev_[b].pressure;
       a.moment += prev_alpha_dt_ * pressure_prev_[b].moment + dt * gamma[k] * now[b].moment;
-      if (!inner_.frame_force().empty()) {  // the rotating frame's share of the true pressure
-        a.pressure += st.dt_stage * inner_.frame_force()[b];
-        a.moment += st.dt_stage * inner_.frame_moment()[b];
+      if (!frame_force_.empty()) {  // the rotating frame's share of the true pressure
+        a.pressure += st.dt_stage * frame_force_[b];
+        a.moment += st.dt_stage * frame_moment_[b];
       }
       a.convective += dt * gamma[k] * now[b].convective;
       a.viscous += dt * gamma[k] * now[b].viscous;
@@ -400,17 +462,23 @@ void BalancedDirectForcing::apply(const Grid& g, const ForcingStage& st, Velocit
   nu_prev_.reset();
   if (nu_now) nu_prev_ = *nu_now;
   u_prev_ = u;
-  auto work = poisson_->workspace();
+  apply_velocity_boundaries(block_, bc_, u_prev_);  // the forced faces in the halos, as the solver has them
+  auto work = poisson_ ? poisson_->workspace() : pencil_poisson_->workspace();
   divergence_to_array(block_, u_prev_, 1.0 / (alpha * dt), work);
-  poisson_->solve(work);
-  correct_velocity_flat(block_, work, alpha * dt, u_prev_);
-  apply_velocity_boundaries(block_, bc_, u_prev_);
-  Field phi({g.n(0), g.n(1), g.n(2)}, 1);
+  if (poisson_)
+    poisson_->solve(work);
+  else
+    pencil_poisson_->solve(work);
+  Field phi(block_.local, 1);
   array_to_field(work, phi);
-  pressure_prev_ = surface_loads(g, bodies_, mask_, u_prev_, phi, nu_, SurfaceStress::momentum_balance);
+  fill_scalar_ghosts(block_, bc_, phi);
+  correct_velocity(block_, phi, alpha * dt, u_prev_);
+  apply_velocity_boundaries(block_, bc_, u_prev_);
+  pressure_prev_ = surface_loads(block_, g, bodies_, mask_, u_prev_, phi, nu_);
   prev_alpha_dt_ = alpha * dt;
   ++stages_seen_;
   if (k == 2 && step_complete_) {
+    sum_over_ranks(block_, removed_);  // the forcing integral of every rank's solid faces
     for (std::size_t b = 0; b < nb; ++b) {
       SurfaceLoad& o = step_[b];
       o = acc_[b];

@@ -118,6 +118,13 @@ std::vector<SurfaceLoad> surface_loads(const Grid& grid, const std::vector<Immer
                                        SurfaceStress method = SurfaceStress::momentum_balance,
                                        const Field* nu_field = nullptr);
 
+// SurfaceStress::momentum_balance over this rank's block (u, p and nu_field hold its cells, one
+// ghost layer valid; the mask is the whole grid's), summed over the block's ranks: every rank gets
+// the whole bodies' loads. One rank (Block::whole): surface_loads() above to round-off.
+std::vector<SurfaceLoad> surface_loads(const Block& block, const Grid& grid, const std::vector<ImmersedBody>& bodies,
+                                       const SolidMask& mask, const VelocityField& u, const Field& p, double nu,
+                                       const Field* nu_field = nullptr);
+
 // The forcing integral split into its surface terms, step by step (the user-facing surface check).
 // A ForcingHook that applies DirectForcing and, at every Runge–Kutta stage k, evaluates
 //   Σ_solid V u*_k = α_{k−1} dt P(φ_{k−1}) + dt γ_k F(u_{k−1}) + dt ζ_k F(u_{k−2})
@@ -132,14 +139,16 @@ class BalancedDirectForcing : public ForcingHook {
  public:
   // The solver's grid, boundary set and molecular viscosity nu (m^2/s); each stage's nu + nu_t
   // arrives with the stage (ForcingStage::effective_viscosity).
+  // With a block (a rank's, flow/block.hpp) it runs on that block: its own projections on the
+  // pencil Poisson solver, the surface terms summed over the ranks (the same on every rank).
   BalancedDirectForcing(const Grid& grid, const BoundarySet& bc, double nu, const std::vector<ImmersedBody>& bodies,
-                        const SolidMask& mask);
+                        const SolidMask& mask, const Block* block = nullptr);
+  bool runs_on_blocks() const override { return true; }
   ~BalancedDirectForcing() override;
   std::string name() const override { return "direct-forcing+surface-balance"; }
   // DirectForcing::set_frame; the frame's term is counted in the pressure part.
-  void set_frame(const Grid& grid, const RotatingFrame& frame, const Vec3d& v_inf) {
-    inner_.set_frame(grid, frame, v_inf);
-  }
+  // Collective on several ranks (the term summed over the ranks' solid faces).
+  void set_frame(const Grid& grid, const RotatingFrame& frame, const Vec3d& v_inf);
   std::vector<std::string> bodies() const override { return inner_.bodies(); }
   void apply(const Grid& grid, const ForcingStage& stage, VelocityField& u_star, std::vector<BodyLoad>& loads) override;
   // false until a whole step with a known previous stage has been split
@@ -157,14 +166,16 @@ class BalancedDirectForcing : public ForcingHook {
   SolidMask mask_;
   double nu_;
   DirectForcing inner_;
-  std::unique_ptr<class PoissonSolver> poisson_;
-  VelocityField u_prev_, u_prev2_;          // u_{k−1}, u_{k−2}
-  std::optional<Field> nu_prev_;            // ν + ν_t of u_{k−2}
-  std::vector<SurfaceLoad> pressure_prev_;  // P(φ_{k−1}) per body
+  std::unique_ptr<class PoissonSolver> poisson_;         // one rank
+  std::unique_ptr<class PencilPoisson> pencil_poisson_;  // several
+  VelocityField u_prev_, u_prev2_;                       // u_{k−1}, u_{k−2}
+  std::optional<Field> nu_prev_;                         // ν + ν_t of u_{k−2}
+  std::vector<SurfaceLoad> pressure_prev_;               // P(φ_{k−1}) per body
   double prev_alpha_dt_ = 0;
   int stages_seen_ = 0;
   std::vector<SurfaceLoad> acc_, step_;
-  std::vector<Eigen::Vector3d> removed_, residual_;
+  std::vector<Eigen::Vector3d> removed_, residual_;          // removed_: this rank's share until the step ends
+  std::vector<Eigen::Vector3d> frame_force_, frame_moment_;  // the frame's term, all ranks' faces
   bool step_complete_ = false, ready_ = false;
 };
 

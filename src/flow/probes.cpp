@@ -102,8 +102,8 @@ std::array<double, 4> sample_point_share(const FlowSolver& s, const std::array<d
 
 std::array<double, 3> cell_vorticity(const FlowSolver& s, int i, int j, int k) {
   const auto& u = s.state().u;
-  const auto& g = s.grid();
-  const double *ihx = g.metrics[0].ih(), *ihy = g.metrics[1].ih(), *ihz = g.metrics[2].ih();
+  const auto& m = s.block().metrics;  // local indices of this rank's block
+  const double *ihx = m[0].ih(), *ihy = m[1].ih(), *ihz = m[2].ih();
   // omega_z at edge (i+1/2, j+1/2) = dv/dx - du/dy, mean of the four edges around the centre
   auto oz = [&](int a, int b) {
     return (u[1](a + 1, b, k) - u[1](a, b, k)) * ihx[a] - (u[0](a, b + 1, k) - u[0](a, b, k)) * ihy[b];

@@ -24,7 +24,8 @@ Sample sample_point(const FlowSolver& solver, const std::array<double, 3>& x);
 // it, with the arithmetic of sample_point() on the whole grid. One rank: sample_point().
 std::array<double, 4> sample_point_share(const FlowSolver& solver, const std::array<double, 3>& x);
 
-// Cell-centred vorticity (1/s) at cell (i, j, k): the mean of the edge values around the centre.
+// Cell-centred vorticity (1/s) at interior cell (i, j, k) of the solver's block (local indices, ghosts
+// valid): the mean of the edge values around the centre.
 std::array<double, 3> cell_vorticity(const FlowSolver& solver, int i, int j, int k);
 
 }  // namespace fast::flow

@@ -48,6 +48,18 @@ bool RankGroup::any(bool local) const {
   return v != 0;
 }
 
+std::string RankGroup::first_error(const std::string& local) const {
+  if (!several()) return local;
+  int from = local.empty() ? size_ : rank_;
+  MPI_Allreduce(MPI_IN_PLACE, &from, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  if (from == size_) return {};
+  long long n = static_cast<long long>(local.size());
+  MPI_Bcast(&n, 1, MPI_LONG_LONG, from, MPI_COMM_WORLD);
+  std::string s = rank_ == from ? local : std::string(static_cast<std::size_t>(n), '\0');
+  if (n > 0) MPI_Bcast(s.data(), static_cast<int>(n), MPI_CHAR, from, MPI_COMM_WORLD);
+  return s;
+}
+
 void RankGroup::on_root(const std::function<void()>& work) const {
   if (!several()) {
     work();

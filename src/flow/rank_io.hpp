@@ -40,6 +40,9 @@ class RankGroup {
   std::string broadcast(const std::string& root_value) const;
   // True on every rank when it is true on any rank (the stop flag of SIGINT/SIGTERM).
   bool any(bool local) const;
+  // The lowest rank's non-empty `local` on every rank; empty when it is empty on all (the error of
+  // a write that every rank does, e.g. its piece of the fields).
+  std::string first_error(const std::string& local) const;
   // Run `work` on rank 0 only; a fast::Error it throws is thrown on every rank (InputError or
   // RuntimeError, the same one-line message), another std::exception as a RuntimeError with its
   // message. One rank: `work` itself, its exceptions unchanged.

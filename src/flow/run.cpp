@@ -119,10 +119,11 @@ void sample_probes(const FlowCase& c, const FlowSolver& s, Outputs& out) {
     }
 }
 
-void write_fields(const FlowCase& c, const FlowSolver& s, const ImmersedSetup& imm, Outputs& out) {
-  const auto& g = s.grid();
+// The output fields of this rank's block (the whole grid on one rank), read at write time.
+// Collective (the gradients of the LES fields exchange halos).
+std::vector<VtkCellField> output_fields(const FlowCase& c, const FlowSolver& s, const ImmersedSetup& imm,
+                                        const FieldStatistics& statistics) {
   const auto& st = s.state();
-  const std::string name = fmt::format("fields/{}_{:08d}.vtr", c.name, st.step);
   std::vector<VtkCellField> f;
   f.push_back({"velocity", 3, [&](std::size_t i, std::size_t j, std::size_t k, int comp) {
                  return s.cell_velocity(int(i), int(j), int(k))[comp];
@@ -137,14 +138,80 @@ void write_fields(const FlowCase& c, const FlowSolver& s, const ImmersedSetup& i
     f.push_back({"nu_effective", 1,
                  [nu](std::size_t i, std::size_t j, std::size_t k, int) { return (*nu)(int(i), int(j), int(k)); }});
   // swirl strength, Q criterion, nu_t and the solid mask (sgs_output_fields.hpp)
-  for (auto& extra : les_output_fields(g, st.u, imm.bodies.empty() ? nullptr : &imm.mask.cell_body, s.eddy_viscosity()))
+  for (auto& extra :
+       les_output_fields(s.block(), st.u, imm.bodies.empty() ? nullptr : &imm.mask.cell_body, s.eddy_viscosity()))
     f.push_back(std::move(extra));
-  VtkOptions opt;
-  opt.time = st.time;
-  if (out.statistics)
-    for (auto& mean : out.statistics->vtk_fields(c.density)) f.push_back(std::move(mean));
-  write_vtr(out.dir / name, g.axes[0].faces, g.axes[1].faces, g.axes[2].faces, f, opt);
-  out.pvd->add(st.time, out.dir / name);
+  if (statistics.enabled())
+    for (auto& mean : statistics.vtk_fields(c.density)) f.push_back(std::move(mean));
+  return f;
+}
+
+// The fields of a step, named after it: one rank, fields/<case>_<step>.vtr; several, each rank's
+// block as fields/<case>_<step>/piece_<rank>.vtr and rank 0's fields/<case>_<step>.pvtr over them.
+struct FieldWrite {
+  std::string stem;
+  std::vector<VtkCellField> fields;
+  std::vector<VtkPiece> pieces;  // every rank's block (several ranks)
+  VtkOptions options;
+};
+
+// Collective: the fields and the piece table of every rank.
+FieldWrite prepare_fields(const FlowCase& c, const FlowSolver& s, const ImmersedSetup& imm,
+                          const FieldStatistics& statistics) {
+  const Block& b = s.block();
+  FieldWrite w;
+  w.stem = fmt::format("{}_{:08d}", c.name, s.state().step);
+  w.fields = output_fields(c, s, imm, statistics);
+  w.options.time = s.state().time;
+  const int ranks = b.reducer.ranks();
+  if (ranks == 1) return w;
+  w.options.piece_offset = b.offset;
+  w.options.whole_cells = b.global;
+  std::vector<double> table(6 * static_cast<std::size_t>(ranks), 0.0);
+  for (int d = 0; d < 3; ++d) {
+    table[6 * static_cast<std::size_t>(b.reducer.rank()) + static_cast<std::size_t>(d)] = b.offset[d];
+    table[6 * static_cast<std::size_t>(b.reducer.rank()) + 3 + static_cast<std::size_t>(d)] = b.local[d];
+  }
+  b.reducer.sum(table);
+  for (int r = 0; r < ranks; ++r) {
+    VtkPiece p;
+    for (int d = 0; d < 3; ++d) {
+      p.offset[d] = static_cast<int>(table[6 * static_cast<std::size_t>(r) + static_cast<std::size_t>(d)]);
+      p.cells[d] = static_cast<int>(table[6 * static_cast<std::size_t>(r) + 3 + static_cast<std::size_t>(d)]);
+    }
+    p.file = fmt::format("{}/piece_{:04d}.vtr", w.stem, r);
+    w.pieces.push_back(std::move(p));
+  }
+  return w;
+}
+
+// This rank's file: the whole .vtr on one rank (added to the series), its piece on several.
+void write_field_file(const FlowSolver& s, const FieldWrite& w, Outputs& out) {
+  const Block& b = s.block();
+  const auto& g = s.grid();
+  if (w.pieces.empty()) {
+    const fs::path file = out.dir / "fields" / (w.stem + ".vtr");
+    write_vtr(file, g.axes[0].faces, g.axes[1].faces, g.axes[2].faces, w.fields, w.options);
+    out.pvd->add(s.state().time, file);
+    return;
+  }
+  std::array<std::span<const double>, 3> faces;
+  for (int d = 0; d < 3; ++d)
+    faces[d] = std::span<const double>(g.axes[d].faces)
+                   .subspan(static_cast<std::size_t>(b.offset[d]), static_cast<std::size_t>(b.local[d]) + 1);
+  const fs::path file = out.dir / "fields" / w.pieces[static_cast<std::size_t>(b.reducer.rank())].file;
+  std::error_code ec;  // every rank makes the folder: another may have made it first
+  fs::create_directories(file.parent_path(), ec);
+  if (ec && !fs::is_directory(file.parent_path()))
+    throw RuntimeError(fmt::format("cannot create {}: {}", file.parent_path().string(), ec.message()));
+  write_vtr(file, faces[0], faces[1], faces[2], w.fields, w.options);
+}
+
+// Rank 0, after every piece is written: the .pvtr over them, added to the series.
+void write_field_index(const FlowSolver& s, const FieldWrite& w, Outputs& out) {
+  const fs::path file = out.dir / "fields" / (w.stem + ".pvtr");
+  write_pvtr(file, s.block().global, w.pieces, w.fields, w.options);
+  out.pvd->add(s.state().time, file);
 }
 
 void write_tables(Outputs& out) {
@@ -322,13 +389,6 @@ nlohmann::json summary_json(const FlowCase& c, const FlowSolver& solver, const R
   return j;
 }
 
-// The cases the solver does not run on several ranks yet: one InputError line naming the key.
-void check_several_ranks(const FlowCase& c, int ranks) {
-  const std::string why = fmt::format(" on {} MPI ranks (they run on one rank so far)", ranks);
-  if (c.immersed.forces.surface_check)
-    throw InputError(ErrorContext{.key = "forces.surface_check", .value = "true", .expected = "false" + why});
-}
-
 }  // namespace
 
 RunResult run_flow_case(const RunOptions& opt) {
@@ -338,7 +398,6 @@ RunResult run_flow_case(const RunOptions& opt) {
   // 1. read and validate everything before any work (every rank reads the case)
   Config cfg = Config::from_file(opt.case_file, opt.overrides);
   FlowCase c = read_case(cfg);
-  if (ranks.several()) check_several_ranks(c, ranks.size());
   check_forces_case(c.immersed.forces, c.time.end);
   const std::optional<ForceReference> force_reference =
       resolve_force_reference(c.immersed.forces.reference, c.boundaries, c.density);
@@ -404,12 +463,10 @@ RunResult run_flow_case(const RunOptions& opt) {
   if (!ranks.root()) out = open_outputs(c, imm, statistics, force_reference, dir, nullptr, false);
   auto& st = solver.state();
   const std::int64_t start_step = st.step;
+  bool initial_fields = false;  // written once the writers below exist
   if (!opt.restart) {
     if (!c.probes.empty()) sample_probes(c, solver, out);
-    if (c.output.vtk && c.output.vtk_interval > 0) {
-      gather();
-      ranks.on_root([&] { write_fields(c, io, imm, out); });
-    }
+    initial_fields = c.output.vtk && c.output.vtk_interval > 0;
   }
 
   // 4. the time loop: Δt, step, blow-up check, outputs
@@ -434,10 +491,11 @@ RunResult run_flow_case(const RunOptions& opt) {
   // disk: RuntimeError naming the file and the cause) fails the run with its message, status
   // "failed". After a failure (or a blow-up) writes are best effort: a second error is logged, never
   // thrown over the first. Returns whether it worked.
-  auto guarded_write = [&](auto&& write) {
+  // every_rank: each rank writes (its piece of the fields); the lowest failing rank's error counts.
+  auto guarded_write = [&](auto&& write, bool every_rank = false) {
     bool ok = true;
     std::string error;
-    if (ranks.root()) {
+    if (every_rank || ranks.root()) {
       try {
         write();
       } catch (const RuntimeError& e) {
@@ -449,8 +507,14 @@ RunResult run_flow_case(const RunOptions& opt) {
         error = e.what();
       }
     }
-    if (ranks.agree(ok)) return true;
-    error = ranks.broadcast(error);
+    if (!ok && error.empty()) error = "a write failed";
+    if (every_rank) {
+      error = ranks.first_error(error);
+      if (error.empty()) return true;
+    } else {
+      if (ranks.agree(ok)) return true;
+      error = ranks.broadcast(error);
+    }
     if (failure.empty()) {
       // this run's checkpoint, or the one it restarted from (a fresh run's old file is not its own)
       failure = last_checkpoint_step > start_step || opt.restart
@@ -463,12 +527,18 @@ RunResult run_flow_case(const RunOptions& opt) {
     }
     return false;
   };
+  auto write_fields_now = [&] {  // collective; no gather: every rank writes its own block
+    const FieldWrite w = prepare_fields(c, solver, imm, statistics);
+    if (!guarded_write([&] { write_field_file(solver, w, out); }, true)) return false;
+    return w.pieces.empty() || guarded_write([&] { write_field_index(solver, w, out); });
+  };
   auto write_tables_now = [&] {  // the profile of [statistics] from the sums of this step
     gather_statistics_now();
     return guarded_write([&] { write_tables(out); });
   };
-  StepLimits lim = solver.limits();  // of the current velocity; recomputed once after each step
-  while (st.time < t_end - eps) {
+  if (initial_fields) write_fields_now();  // a failure fails the run before its first step
+  StepLimits lim = solver.limits();        // of the current velocity; recomputed once after each step
+  while (failure.empty() && st.time < t_end - eps) {
     if (c.time.max_steps > 0 && st.step >= c.time.max_steps) break;
     if (ranks.any(stop_requested())) {
       result.status = "interrupted";
@@ -489,8 +559,7 @@ RunResult run_flow_case(const RunOptions& opt) {
     }
     record_step(c, solver, imm, force_reference, statistics, dt, lim_step, cfl, ke, wall(), out);
     if (c.output.vtk && st.time >= next_vtk - eps) {
-      gather();
-      if (!guarded_write([&] { write_fields(c, io, imm, out); })) break;
+      if (!write_fields_now()) break;
       while (next_vtk <= st.time + eps) next_vtk += c.output.vtk_interval;
     }
     const bool ck_steps = c.output.checkpoint_every > 0 && st.step % c.output.checkpoint_every == 0;
@@ -527,8 +596,7 @@ RunResult run_flow_case(const RunOptions& opt) {
       sample_probes(c, solver, out);
     if (ranks.agree(ranks.root() && c.output.vtk &&
                     (out.pvd->entries().empty() || out.pvd->entries().back().time < st.time))) {
-      gather();
-      guarded_write([&] { write_fields(c, io, imm, out); });
+      write_fields_now();
     }
   }
   write_tables_now();

@@ -5,7 +5,8 @@
 //   case.resolved.toml   the case with every default, as run
 //   history.csv          one row per `output.history_every` steps
 //   probes/<name>.csv    point and line probes
-//   fields/*.vtr, fields.pvd   VTK rectilinear fields (velocity, pressure, vorticity) and series
+//   fields/*.vtr, fields.pvd   VTK rectilinear fields (velocity, pressure, vorticity) and series;
+//                              on several ranks fields/*.pvtr over per-rank pieces fields/*/piece_R.vtr
 //   checkpoint.bin       the last good state (at intervals, at the end, on SIGINT/SIGTERM)
 //   summary.json         cells, steps, wall time, ns per cell per step, peak memory, status
 

@@ -205,11 +205,22 @@ void write_vtr(const std::filesystem::path& path, std::span<const double> xf, st
     off += encoded_size(b, opt.encoding);
   }
 
-  const std::string extent = fmt::format("0 {} 0 {} 0 {}", nx, ny, nz);
+  const std::array<std::size_t, 3> n{nx, ny, nz};
+  std::array<int, 3> whole{int(nx), int(ny), int(nz)};
+  if (opt.whole_cells != std::array<int, 3>{}) {
+    whole = opt.whole_cells;
+    for (int d = 0; d < 3; ++d)
+      if (opt.piece_offset[d] < 0 || opt.piece_offset[d] + int(n[d]) > whole[d])
+        throw InputError(ErrorContext{.file = path.string(),
+                                      .key = "piece_offset",
+                                      .value = fmt::format("{} + {} cells", opt.piece_offset[d], n[d]),
+                                      .expected = fmt::format("a piece inside the {} cells of axis {}", whole[d], d)});
+  }
+  const auto& o = opt.piece_offset;
   std::string xml = file_header("RectilinearGrid");
-  xml += fmt::format("  <RectilinearGrid WholeExtent=\"{}\">\n", extent);
+  xml += fmt::format("  <RectilinearGrid WholeExtent=\"0 {} 0 {} 0 {}\">\n", whole[0], whole[1], whole[2]);
   xml += time_field(opt);
-  xml += fmt::format("    <Piece Extent=\"{}\">\n", extent);
+  xml += fmt::format("    <Piece Extent=\"{} {} {} {} {} {}\">\n", o[0], o[0] + nx, o[1], o[1] + ny, o[2], o[2] + nz);
   std::string scalars, vectors;
   for (const auto& f : fields) {
     if (f.components == 1 && scalars.empty()) scalars = f.name;
@@ -230,6 +241,65 @@ void write_vtr(const std::filesystem::path& path, std::span<const double> xf, st
   for (const auto& b : blocks) ptrs.push_back(&b);
   write_appended(w.stream(), ptrs, opt.encoding);
   w.commit();
+}
+
+void write_pvtr(const std::filesystem::path& path, std::array<int, 3> whole, const std::vector<VtkPiece>& pieces,
+                const std::vector<VtkCellField>& fields, const VtkOptions& opt) {
+  long long covered = 0;
+  for (const auto& p : pieces) {
+    for (int d = 0; d < 3; ++d)
+      if (p.offset[d] < 0 || p.cells[d] < 1 || p.offset[d] + p.cells[d] > whole[d])
+        throw InputError(
+            ErrorContext{.file = path.string(),
+                         .key = p.file,
+                         .value = fmt::format("cells {}..{} of axis {}", p.offset[d], p.offset[d] + p.cells[d], d),
+                         .expected = fmt::format("a piece inside the {} cells of that axis", whole[d])});
+    covered += 1LL * p.cells[0] * p.cells[1] * p.cells[2];
+  }
+  for (std::size_t a = 0; a < pieces.size(); ++a)
+    for (std::size_t b = a + 1; b < pieces.size(); ++b) {
+      bool overlap = true;
+      for (int d = 0; d < 3; ++d)
+        overlap = overlap && pieces[a].offset[d] < pieces[b].offset[d] + pieces[b].cells[d] &&
+                  pieces[b].offset[d] < pieces[a].offset[d] + pieces[a].cells[d];
+      if (overlap)
+        throw InputError(ErrorContext{.file = path.string(),
+                                      .key = pieces[b].file,
+                                      .expected = fmt::format("a piece that does not overlap {}", pieces[a].file)});
+    }
+  if (covered != 1LL * whole[0] * whole[1] * whole[2])
+    throw InputError(
+        ErrorContext{.file = path.string(),
+                     .key = "pieces",
+                     .value = fmt::format("{} cells", covered),
+                     .expected = fmt::format("pieces that tile the {} x {} x {} grid", whole[0], whole[1], whole[2])});
+  const char* type = opt.precision == VtkPrecision::float32 ? "Float32" : "Float64";
+  std::string xml = file_header("PRectilinearGrid");
+  xml += fmt::format("  <PRectilinearGrid WholeExtent=\"0 {} 0 {} 0 {}\" GhostLevel=\"0\">\n", whole[0], whole[1],
+                     whole[2]);
+  std::string scalars, vectors;
+  for (const auto& f : fields) {
+    if (f.components == 1 && scalars.empty()) scalars = f.name;
+    if (f.components == 3 && vectors.empty()) vectors = f.name;
+  }
+  xml += "    <PCellData";
+  if (!scalars.empty()) xml += fmt::format(" Scalars=\"{}\"", xml_escape(scalars));
+  if (!vectors.empty()) xml += fmt::format(" Vectors=\"{}\"", xml_escape(vectors));
+  xml += ">\n";
+  for (const auto& f : fields) {
+    std::string comp = f.components > 1 ? fmt::format(" NumberOfComponents=\"{}\"", f.components) : std::string();
+    xml += fmt::format("      <PDataArray type=\"{}\" Name=\"{}\"{}/>\n", type, xml_escape(f.name), comp);
+  }
+  xml += "    </PCellData>\n    <PCoordinates>\n";
+  for (const char* axis : {"x_faces", "y_faces", "z_faces"})
+    xml += fmt::format("      <PDataArray type=\"Float64\" Name=\"{}\"/>\n", axis);
+  xml += "    </PCoordinates>\n";
+  for (const auto& p : pieces)
+    xml +=
+        fmt::format("    <Piece Extent=\"{} {} {} {} {} {}\" Source=\"{}\"/>\n", p.offset[0], p.offset[0] + p.cells[0],
+                    p.offset[1], p.offset[1] + p.cells[1], p.offset[2], p.offset[2] + p.cells[2], xml_escape(p.file));
+  xml += "  </PRectilinearGrid>\n</VTKFile>\n";
+  write_file_atomic(path, xml);
 }
 
 void write_vtp(const std::filesystem::path& path, const std::vector<Eigen::Vector3d>& vertices,

@@ -4,6 +4,9 @@
 //         rectilinear points, fields are CellData (scalars and 3-vectors) at the cell centres;
 //   .vtp  polydata: a triangle mesh (body surfaces) with an Int32 per-triangle array "tag" and optional
 //         per-triangle scalars;
+//   .pvtr a parallel rectilinear grid: the whole extent, the arrays' names and types, and the piece
+//         files (.vtr, each a block of cells with its own face coordinates) that tile it; ParaView
+//         reads the pieces itself. A run on several MPI ranks writes one piece per rank;
 //   .pvd  a collection (time series) of such files, rewritten atomically after each added step.
 //
 // Encoding: binary data appended after the XML (<AppendedData>), either raw bytes (default; the
@@ -39,6 +42,10 @@ struct VtkOptions {
   VtkEncoding encoding = VtkEncoding::raw;
   VtkPrecision precision = VtkPrecision::float32;  // of field values (coordinates are always Float64)
   std::optional<double> time;                      // s; written as FieldData "TimeValue" when set
+  // A piece of a larger grid (a rank's block, listed by write_pvtr): the global index of its first
+  // cell and the whole grid's cells per direction. whole_cells zero: the file is the whole grid.
+  std::array<int, 3> piece_offset{};
+  std::array<int, 3> whole_cells{};
 };
 
 // One cell-centred field of a rectilinear grid (see the layout above).
@@ -58,6 +65,20 @@ struct VtkCellField {
 void write_vtr(const std::filesystem::path& path, std::span<const double> x_faces, std::span<const double> y_faces,
                std::span<const double> z_faces, const std::vector<VtkCellField>& fields,
                const VtkOptions& options = {});
+
+// One piece of a .pvtr: its first cell (global index), its cells per direction and its .vtr file,
+// relative to the folder of the .pvtr.
+struct VtkPiece {
+  std::array<int, 3> offset{};
+  std::array<int, 3> cells{};
+  std::string file;
+};
+
+// Write a .pvtr file over `pieces` of a grid of `whole_cells` cells, which they must tile (no
+// overlap, no gap: InputError otherwise). The field list gives the arrays' names and components;
+// options.precision their type (as in the pieces); the values are not read.
+void write_pvtr(const std::filesystem::path& path, std::array<int, 3> whole_cells, const std::vector<VtkPiece>& pieces,
+                const std::vector<VtkCellField>& fields, const VtkOptions& options = {});
 
 // One per-triangle scalar of a polydata file (size: number of triangles).
 struct VtkTriangleField {

@@ -6,6 +6,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -361,7 +362,8 @@ namespace {
 
 // The raw appended VTK rectilinear grid of fast-flow (flow/vtk_writer.hpp, UInt64 block headers).
 struct Vtr {
-  int nx = 0, ny = 0, nz = 0;  // cells
+  int nx = 0, ny = 0, nz = 0;  // cells (of the piece, for a piece of a .pvtr)
+  std::array<int, 3> from{};   // global index of the first cell (a piece; 0 for a whole grid)
   double time_s = 0;
   std::map<std::string, std::vector<float>> cells;  // name → values (components interleaved)
   std::map<std::string, int> components;
@@ -387,14 +389,15 @@ Vtr read_vtr(const fs::path& file) {
   const std::size_t base = underscore + 1;
   Vtr v;
   {
-    const auto w = s.find("WholeExtent=\"");
+    const auto w = s.find("<Piece Extent=\"");
     int e[6] = {};
     if (w == std::string::npos ||
-        std::sscanf(s.c_str() + w + 13, "%d %d %d %d %d %d", &e[0], &e[1], &e[2], &e[3], &e[4], &e[5]) != 6)
-      return fail("no WholeExtent");
+        std::sscanf(s.c_str() + w + 15, "%d %d %d %d %d %d", &e[0], &e[1], &e[2], &e[3], &e[4], &e[5]) != 6)
+      return fail("no piece extent");
     v.nx = e[1] - e[0];
     v.ny = e[3] - e[2];
     v.nz = e[5] - e[4];
+    v.from = {e[0], e[2], e[4]};
   }
   if (const auto tv = s.find("Name=\"TimeValue\""); tv != std::string::npos && tv < data_tag)
     v.time_s = std::atof(s.c_str() + s.find('>', tv) + 1);
@@ -433,6 +436,67 @@ Vtr read_vtr(const fs::path& file) {
   return v;
 }
 
+// A field file of fast-flow: a .vtr, or a .pvtr of a run on several ranks, its pieces put together.
+Vtr read_field(const fs::path& file) {
+  if (file.extension() != ".pvtr") return read_vtr(file);
+  std::ifstream in(file, std::ios::binary);
+  const std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto fail = [&](const std::string& why) -> Vtr { throw RuntimeError(fmt::format("{}: {}", file.string(), why)); };
+  Vtr all;
+  {
+    const auto w = s.find("WholeExtent=\"");
+    int e[6] = {};
+    if (w == std::string::npos ||
+        std::sscanf(s.c_str() + w + 13, "%d %d %d %d %d %d", &e[0], &e[1], &e[2], &e[3], &e[4], &e[5]) != 6)
+      return fail("no WholeExtent");
+    all.nx = e[1] - e[0];
+    all.ny = e[3] - e[2];
+    all.nz = e[5] - e[4];
+  }
+  all.x.resize(static_cast<std::size_t>(all.nx + 1));
+  all.y.resize(static_cast<std::size_t>(all.ny + 1));
+  all.z.resize(static_cast<std::size_t>(all.nz + 1));
+  const std::size_t ncell =
+      static_cast<std::size_t>(all.nx) * static_cast<std::size_t>(all.ny) * static_cast<std::size_t>(all.nz);
+  std::size_t covered = 0;
+  for (std::size_t p = s.find("<Piece "); p != std::string::npos; p = s.find("<Piece ", p + 1)) {
+    const std::string source = attribute(s.substr(p, s.find('>', p) - p), "Source");
+    if (source.empty()) return fail("a piece without a Source");
+    const Vtr piece = read_vtr(file.parent_path() / source);
+    const std::array<int, 3> n{piece.nx, piece.ny, piece.nz}, whole{all.nx, all.ny, all.nz};
+    for (int d = 0; d < 3; ++d)
+      if (piece.from[d] < 0 || piece.from[d] + n[d] > whole[d]) return fail(source + " lies outside the whole extent");
+    all.time_s = piece.time_s;
+    std::copy(piece.x.begin(), piece.x.end(), all.x.begin() + piece.from[0]);
+    std::copy(piece.y.begin(), piece.y.end(), all.y.begin() + piece.from[1]);
+    std::copy(piece.z.begin(), piece.z.end(), all.z.begin() + piece.from[2]);
+    for (const auto& [name, values] : piece.cells) {
+      const auto nc = static_cast<std::size_t>(piece.components.at(name));
+      auto& target = all.cells[name];
+      target.resize(ncell * nc);
+      all.components[name] = static_cast<int>(nc);
+      for (int k = 0; k < piece.nz; ++k)
+        for (int j = 0; j < piece.ny; ++j)
+          for (int i = 0; i < piece.nx; ++i) {
+            const std::size_t g = static_cast<std::size_t>(i + piece.from[0]) +
+                                  static_cast<std::size_t>(all.nx) *
+                                      (static_cast<std::size_t>(j + piece.from[1]) +
+                                       static_cast<std::size_t>(all.ny) * static_cast<std::size_t>(k + piece.from[2]));
+            const std::size_t l =
+                static_cast<std::size_t>(i) +
+                static_cast<std::size_t>(piece.nx) *
+                    (static_cast<std::size_t>(j) + static_cast<std::size_t>(piece.ny) * static_cast<std::size_t>(k));
+            std::copy_n(values.begin() + static_cast<std::ptrdiff_t>(l * nc), nc,
+                        target.begin() + static_cast<std::ptrdiff_t>(g * nc));
+          }
+    }
+    covered +=
+        static_cast<std::size_t>(piece.nx) * static_cast<std::size_t>(piece.ny) * static_cast<std::size_t>(piece.nz);
+  }
+  if (covered != ncell) return fail(fmt::format("its pieces hold {} of the {} cells", covered, ncell));
+  return all;
+}
+
 }  // namespace
 
 namespace {
@@ -449,7 +513,9 @@ std::pair<fs::path, fs::path> run_field(const fs::path& db, const std::string& n
   fs::path last;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir / "output" / "fields", ec))
-    if (e.path().extension() == ".vtr" && (last.empty() || e.path().filename() > last.filename())) last = e.path();
+    if ((e.path().extension() == ".vtr" || e.path().extension() == ".pvtr") &&
+        (last.empty() || e.path().stem() > last.stem()))
+      last = e.path();
   if (last.empty()) throw ApiError(404, fmt::format("run {}: no flow field written (is it complete?)", label));
   return {dir, last};
 }
@@ -516,7 +582,7 @@ json surface_pressure(const fs::path& db, const std::string& name, const std::st
   const fs::path vtp = field.parent_path() / "bodies.vtp";
   if (!fs::is_regular_file(vtp)) throw ApiError(404, fmt::format("run {}: no bodies.vtp beside its field", label));
   const Surface surf = read_bodies_vtp(vtp);
-  const Vtr v = read_vtr(field);
+  const Vtr v = read_field(field);
   const auto& p = v.cells.at("pressure");
   const auto solid = v.cells.find("solid");
   auto index = [&](int i, int j, int k) {
@@ -573,7 +639,7 @@ json surface_pressure(const fs::path& db, const std::string& name, const std::st
 
 json flow_slice(const fs::path& db, const std::string& name, const std::string& label) {
   const auto [dir, last] = run_field(db, name, label);
-  const Vtr v = read_vtr(last);
+  const Vtr v = read_field(last);
   const aero::RunDescriptor d = aero::read_run_descriptor(dir);
   // the cell row whose centre is nearest the cg's y
   int j = 0;

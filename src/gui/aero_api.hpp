@@ -64,9 +64,10 @@ nlohmann::json analysis(const std::filesystem::path& db, const std::string& name
 std::pair<std::string, std::string> report_file(const std::filesystem::path& db, const std::string& name,
                                                 const std::string& file);
 
-// A slice of one complete run's last flow field (output/fields/*.vtr, raw appended VTK) through the
-// cg, in the plane of the inflow (x, z of the CFD axes): {label, time_s, nx, nz, x_m, z_m (cell
-// centres), pressure_pa (nz rows of nx), solid (0/1), min, max}. 404 unknown run or no field file.
+// A slice of one complete run's last flow field (output/fields/*.vtr, or the .pvtr over the per-rank
+// pieces of a run on several ranks; raw appended VTK) through the cg, in the plane of the inflow
+// (x, z of the CFD axes): {label, time_s, nx, nz, x_m, z_m (cell centres), pressure_pa (nz rows of
+// nx), solid (0/1), min, max}. 404 unknown run or no field file.
 nlohmann::json flow_slice(const std::filesystem::path& db, const std::string& name, const std::string& label);
 
 // The pressure on the body of one complete run: its surface (output/fields/bodies.vtp, CFD axes, m)

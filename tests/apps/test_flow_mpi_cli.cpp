@@ -1,8 +1,9 @@
 // fast-flow on several MPI ranks as a user starts it (mpirun -np N fast-flow case.toml), against the
 // independent one-rank run of the same case (no mpirun): a periodic 3-D Taylor–Green vortex and a
 // channel between walls on a stretched grid, on 1, 2 and 4 ranks; checkpoints written on 2 ranks
-// restarted on 1 and 4 (and on 1 restarted on 2); SIGTERM to one rank mid-run, then --restart; bad
-// input and unsupported cases refused with one line before anything is written.
+// restarted on 1 and 4 (and on 1 restarted on 2); the fields as .pvtr pieces (a sphere with LES and
+// statistics on 3 ranks); SIGTERM to one rank mid-run, then --restart; bad input and unsupported
+// cases refused with one line before anything is written.
 //
 // Tolerance: the runs on several ranks use the pencil pressure solver and sum the reductions
 // (kinetic energy, Courant number) in another order than the one-rank run, so they agree to
@@ -17,11 +18,14 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -255,6 +259,122 @@ int error_lines(const std::string& err) {
   return n;
 }
 
+// A raw appended VTK rectilinear grid (flow/vtk_writer.hpp) read back: its piece extent (cells
+// from, cells count per direction) and every Float32 cell array by name.
+struct Vtr {
+  std::array<int, 3> whole{}, from{}, cells{};
+  std::map<std::string, std::vector<float>> arrays;
+  std::map<std::string, int> components;
+};
+
+std::array<int, 6> extent_after(const std::string& text, const std::string& key) {
+  std::array<int, 6> e{};
+  const auto at = text.find(key + "=\"");
+  EXPECT_NE(at, std::string::npos) << key;
+  if (at == std::string::npos) return e;
+  std::stringstream ss(text.substr(at + key.size() + 2));
+  for (int& v : e) ss >> v;
+  return e;
+}
+
+Vtr read_vtr(const fs::path& file) {
+  const std::string text = slurp(file);
+  Vtr v;
+  const auto w = extent_after(text, "WholeExtent"), p = extent_after(text, "<Piece Extent");
+  for (int d = 0; d < 3; ++d) {
+    v.whole[d] = w[2 * d + 1] - w[2 * d];
+    v.from[d] = p[2 * d];
+    v.cells[d] = p[2 * d + 1] - p[2 * d];
+  }
+  const auto data = text.find("<AppendedData");
+  const std::size_t base = text.find('_', data) + 1;
+  static const std::regex array(
+      R"re(<DataArray type="Float32" Name="([^"]+)"( NumberOfComponents="(\d)")? format="appended" offset="(\d+)")re");
+  const std::string xml = text.substr(0, data);
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), array); it != std::sregex_iterator(); ++it) {
+    std::uint64_t bytes = 0;
+    const std::size_t at = base + std::stoull((*it)[4].str());
+    std::memcpy(&bytes, text.data() + at, 8);
+    std::vector<float> values(bytes / 4);
+    std::memcpy(values.data(), text.data() + at + 8, bytes);
+    v.arrays[(*it)[1].str()] = std::move(values);
+    v.components[(*it)[1].str()] = (*it)[3].matched ? std::stoi((*it)[3].str()) : 1;
+  }
+  return v;
+}
+
+// The pieces of a .pvtr put together into one grid, each piece checked against its listing.
+Vtr read_pvtr(const fs::path& file) {
+  const std::string text = slurp(file);
+  EXPECT_NE(text.find("type=\"PRectilinearGrid\""), std::string::npos) << file;
+  Vtr all;
+  const auto w = extent_after(text, "WholeExtent");
+  for (int d = 0; d < 3; ++d) all.whole[d] = all.cells[d] = w[2 * d + 1] - w[2 * d];
+  const std::size_t n = static_cast<std::size_t>(all.cells[0]) * all.cells[1] * all.cells[2];
+  std::vector<int> covered(n, 0);
+  static const std::regex piece(R"re(<Piece Extent="([-\d ]+)" Source="([^"]+)"/>)re");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), piece); it != std::sregex_iterator(); ++it) {
+    const Vtr p = read_vtr(file.parent_path() / (*it)[2].str());
+    const auto e = extent_after("<Piece Extent=\"" + (*it)[1].str() + "\"", "<Piece Extent");
+    for (int d = 0; d < 3; ++d) {
+      EXPECT_EQ(p.from[d], e[2 * d]) << (*it)[2];
+      EXPECT_EQ(p.cells[d], e[2 * d + 1] - e[2 * d]) << (*it)[2];
+      EXPECT_EQ(p.whole[d], all.whole[d]) << (*it)[2];
+    }
+    for (const auto& [name, values] : p.arrays) {
+      const int nc = p.components.at(name);
+      auto& target = all.arrays[name];
+      target.resize(n * static_cast<std::size_t>(nc), std::nanf(""));
+      all.components[name] = nc;
+      for (int k = 0; k < p.cells[2]; ++k)
+        for (int j = 0; j < p.cells[1]; ++j)
+          for (int i = 0; i < p.cells[0]; ++i) {
+            const std::size_t g = static_cast<std::size_t>(i + p.from[0]) +
+                                  all.cells[0] * (static_cast<std::size_t>(j + p.from[1]) +
+                                                  all.cells[1] * static_cast<std::size_t>(k + p.from[2]));
+            const std::size_t l = static_cast<std::size_t>(i) +
+                                  p.cells[0] * (static_cast<std::size_t>(j) + p.cells[1] * static_cast<std::size_t>(k));
+            if (name == "pressure") ++covered[g];
+            for (int c = 0; c < nc; ++c) target[g * nc + c] = values[l * nc + c];
+          }
+    }
+  }
+  EXPECT_EQ(std::count(covered.begin(), covered.end(), 1), static_cast<long>(n)) << file << ": pieces do not tile";
+  return all;
+}
+
+// Every field file of the one-rank run has its .pvtr twin on several ranks (one piece per rank)
+// with the same arrays and values: to 1e-5 of each array's largest magnitude (Float32 values of
+// fields that agree to 1e-12, derived ones such as the swirl strength included).
+void expect_same_fields(const fs::path& one, const fs::path& many, int ranks) {
+  const std::string series = slurp(many / "fields.pvd");
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(one / "fields")) {
+    if (e.path().extension() != ".vtr") continue;
+    ++files;
+    const std::string name = e.path().stem().string() + ".pvtr";
+    EXPECT_NE(series.find("file=\"fields/" + name + "\""), std::string::npos) << series;
+    const Vtr a = read_vtr(e.path()), b = read_pvtr(many / "fields" / name);
+    EXPECT_EQ(static_cast<int>(
+                  std::distance(fs::directory_iterator(many / "fields" / e.path().stem()), fs::directory_iterator{})),
+              ranks);
+    ASSERT_EQ(a.cells, b.cells);
+    ASSERT_EQ(a.components, b.components) << name;
+    for (const auto& [array, x] : a.arrays) {
+      const auto& y = b.arrays.at(array);
+      ASSERT_EQ(x.size(), y.size()) << array;
+      float scale = 0, worst = 0;
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        scale = std::max(scale, std::abs(x[i]));
+        worst = std::max(worst, std::abs(x[i] - y[i]));  // NaN (a cell no piece holds) fails below
+        if (std::isnan(y[i])) worst = INFINITY;
+      }
+      EXPECT_LE(worst, 1e-5f * scale + 1e-30f) << name << " " << array;
+    }
+  }
+  EXPECT_GT(files, 1);
+}
+
 // The runs of one case on 1, 2 and 4 ranks agree: history (final kinetic energy included), every
 // probe, the checkpoint's state; the same output files exist.
 void expect_same_on_1_2_4_ranks(const std::string& name, const char* text, const std::vector<std::string>& probes,
@@ -276,14 +396,7 @@ void expect_same_on_1_2_4_ranks(const std::string& name, const char* text, const
     EXPECT_NE(summary.find("\"ranks\": " + std::to_string(ranks)), std::string::npos) << summary;
     EXPECT_NE(summary.find("\"status\": \"completed\""), std::string::npos) << summary;
     EXPECT_TRUE(fs::exists(many / "case.resolved.toml"));
-    if (vtk) {
-      EXPECT_EQ(slurp(many / "fields.pvd").size(), slurp(one / "fields.pvd").size());
-      for (const auto& e : fs::directory_iterator(one / "fields")) {
-        const fs::path twin = many / "fields" / e.path().filename();
-        ASSERT_TRUE(fs::exists(twin)) << twin;
-        EXPECT_EQ(fs::file_size(twin), fs::file_size(e.path())) << twin;
-      }
-    }
+    if (vtk) expect_same_fields(one, many, ranks);
   }
   fs::remove_all(dir);
 }
@@ -351,6 +464,68 @@ TEST(FlowMpiCli, ChannelStatisticsOn124RanksEqualOneRankAndRestart) {
   const auto r = run_flow(dir, 1, "-o half2 --restart");
   ASSERT_EQ(r.code, 0) << r.err;
   expect_tables_close(dir / "half2" / profile, dir / "out1" / profile);
+  fs::remove_all(dir);
+}
+
+// The sphere of examples/validation/sphere-re100 (coarsened to 0.25 m cells, 8 steps) as a Vreman
+// LES with [statistics] and the surface check, inflow and outflow, on 1 and 3 ranks: the .pvtr
+// pieces carry the solid mask, the LES fields and the mean fields of every block, equal to the
+// one-rank .vtr; the loads (forces.csv) and their surface split (forces_surface.csv) agree to
+// round-off.
+TEST(FlowMpiCli, SphereFieldsOnThreeRanksArePiecesOfTheOneRankFields) {
+  const fs::path dir = fresh_dir("sphere-fields");
+  const fs::path example = fs::path(FAST_SOURCE_DIR) / "examples" / "validation" / "sphere-re100";
+  std::string text = slurp(example / "case.toml");
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  replace("vtk = false", "vtk = true\nvtk_interval_s = 0.2");
+  replace("model = \"none\"", "model = \"vreman\"");
+  replace("mesh = \"sphere.stl\"", "mesh = \"" + (example / "sphere.stl").string() + "\"");
+  text += "\n[statistics]\nstart_s = 0.0\n";
+  write_case(dir, text);
+  const std::string coarse =
+      " --set time.max_steps=8 --set grid.x.spacing_m=0.25 --set grid.y.spacing_m=0.25 --set grid.z.spacing_m=0.25"
+      " --set forces.surface_check=true";
+  for (int ranks : {1, 3}) {
+    const auto r = run_flow(dir, ranks, "-o out" + std::to_string(ranks) + coarse);
+    ASSERT_EQ(r.code, 0) << ranks << " ranks: " << r.err;
+  }
+  expect_same_fields(dir / "out1", dir / "out3", 3);
+  fs::path newest;
+  for (const auto& e : fs::directory_iterator(dir / "out3" / "fields"))
+    if (e.path().extension() == ".pvtr" && e.path().filename() > newest.filename()) newest = e.path();
+  ASSERT_FALSE(newest.empty());
+  const Vtr last = read_pvtr(newest);
+  for (const char* array : {"solid", "swirl_strength", "q_criterion", "nu_t", "mean_velocity", "mean_pressure"})
+    EXPECT_EQ(last.arrays.count(array), 1u) << array;
+  const auto& solid = last.arrays.at("solid");
+  EXPECT_GT(std::count(solid.begin(), solid.end(), 1.0f), 10);
+  expect_tables_close(dir / "out3" / "forces.csv", dir / "out1" / "forces.csv");
+  // the surface check's split on blocks (its own pencil projections, the terms summed over the
+  // ranks): the parts are the one-rank run's, the residual round-off of the force on both
+  const Csv split1 = read_csv(dir / "out1" / "forces_surface.csv"),
+            split3 = read_csv(dir / "out3" / "forces_surface.csv");
+  ASSERT_EQ(split1.columns, split3.columns);
+  ASSERT_EQ(split1.rows.size(), split3.rows.size());
+  ASSERT_GE(split1.rows.size(), 5u);
+  double force = 0;
+  for (const auto& row : split1.rows)
+    for (std::size_t c = 1; c < row.size(); ++c) force = std::max(force, std::abs(row[c]));
+  EXPECT_GT(force, 0.01);
+  for (std::size_t r = 0; r < split1.rows.size(); ++r)
+    for (std::size_t c = 0; c < split1.columns.size(); ++c) {
+      const double a = split1.rows[r][c], b = split3.rows[r][c];
+      if (split1.columns[c].find("residual") != std::string::npos) {
+        EXPECT_LE(std::abs(a), 1e-9 * force) << split1.columns[c] << " row " << r;
+        EXPECT_LE(std::abs(b), 1e-9 * force) << split1.columns[c] << " row " << r;
+      } else {
+        EXPECT_LE(std::abs(a - b), 1e-10 * force) << split1.columns[c] << " row " << r << ": " << a << " vs " << b;
+      }
+    }
+  EXPECT_TRUE(fs::exists(dir / "out3" / "fields" / "bodies.vtp"));
   fs::remove_all(dir);
 }
 
@@ -472,8 +647,7 @@ TEST(FlowMpiCli, SigtermToOneRankStopsBothAndTheRunResumes) {
 }
 
 // Bad input on several ranks: one error line (rank 0's), the same non-zero exit on every rank, no
-// output folder; the cases the solver does not run on several ranks yet are refused naming their
-// key. Each rank runs under a shell that records its own exit code (rc.<rank>), and mpirun is told
+// output folder. Each rank runs under a shell that records its own exit code (rc.<rank>), and mpirun is told
 // not to kill the job at the first non-zero exit, so a rank left waiting would hang the test.
 TEST(FlowMpiCli, BadInputOnSeveralRanksIsOneLineAndWritesNothing) {
   const fs::path dir = fresh_dir("bad");
@@ -483,11 +657,9 @@ TEST(FlowMpiCli, BadInputOnSeveralRanksIsOneLineAndWritesNothing) {
     int code;
     std::string case_file = "case.toml";
   };
-  const std::string sphere = std::string(FAST_SOURCE_DIR) + "/examples/validation/sphere-re100/case.toml";
-  for (const Bad& bad : {Bad{"--set grid.x.colls=3", "grid.x.colls", 2},
-                         Bad{"--set forces.surface_check=true", "forces.surface_check", 2, sphere},
-                         Bad{"--ranks-layout 3x1", "parallel.pencils", 2},
-                         Bad{"--ranks-layout 2by1", "--ranks-layout", 2}, Bad{"--restart", "--restart", 2}}) {
+  for (const Bad& bad :
+       {Bad{"--set grid.x.colls=3", "grid.x.colls", 2}, Bad{"--ranks-layout 3x1", "parallel.pencils", 2},
+        Bad{"--ranks-layout 2by1", "--ranks-layout", 2}, Bad{"--restart", "--restart", 2}}) {
     SCOPED_TRACE(bad.args);
     for (int rank : {0, 1}) fs::remove(dir / ("rc." + std::to_string(rank)));
     const auto r = run_cli(dir,
@@ -537,6 +709,28 @@ TEST(FlowMpiCli, AFailedWriteOnRankZeroStopsEveryRank) {
   const std::string summary = slurp(dir / "out" / "summary.json");
   EXPECT_NE(summary.find("\"status\": \"failed\""), std::string::npos) << summary;
   EXPECT_EQ(read_state(dir / "out" / "checkpoint.bin").step, 5);
+  fs::remove_all(dir);
+}
+
+// A piece of the fields that fails on rank 1 (its second piece, a full disk) stops every rank: each
+// exits 1, one error line names that piece, the series lists only the complete steps.
+TEST(FlowMpiCli, AFailedFieldPieceOnRankOneStopsEveryRank) {
+  const fs::path dir = fresh_dir("piece");
+  write_case(dir, taylor_green);
+  const auto r = run_cli(dir,
+                         std::string("OMP_NUM_THREADS=1 FAST_FAULT_FULL_DISK=piece_0001.vtr:2 ") + MPIEXEC +
+                             " --allow-run-as-root --oversubscribe --mca orte_abort_on_non_zero_status 0 -np 2 "
+                             "sh -c '\"$0\" \"$@\"; echo $? > rc.$OMPI_COMM_WORLD_RANK' " +
+                             FAST_FLOW_BINARY,
+                         "case.toml --no-progress -q -o out");
+  for (int rank : {0, 1}) EXPECT_EQ(slurp(dir / ("rc." + std::to_string(rank))), "1\n") << "rank " << rank << r.err;
+  EXPECT_EQ(error_lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("piece_0001.vtr"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+  const std::string series = slurp(dir / "out" / "fields.pvd");
+  EXPECT_NE(series.find("tgv_00000000.pvtr"), std::string::npos) << series;
+  EXPECT_EQ(series.find(".pvtr", series.find("tgv_00000000.pvtr") + 17), std::string::npos) << series;
+  EXPECT_NE(slurp(dir / "out" / "summary.json").find("\"status\": \"failed\""), std::string::npos);
   fs::remove_all(dir);
 }
 

@@ -26,7 +26,7 @@ TEST(SgsOutputFields, RotationSolidAndViscosity) {
   solid[5] = 2;
   Field nu(dec, 1);
   nu(1, 2, 3) = 0.25;
-  const auto fields = les_output_fields(g, u, &solid, &nu);
+  const auto fields = les_output_fields(Block::whole(g), u, &solid, &nu);
   ASSERT_EQ(fields.size(), 4u);
   EXPECT_EQ(fields[0].name, "swirl_strength");
   for (int k = 0; k < 6; ++k)

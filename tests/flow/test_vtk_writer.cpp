@@ -208,6 +208,56 @@ TEST(VtkWriter, RejectsBadGrids) {
   EXPECT_FALSE(fs::exists(p));
 }
 
+// A grid of 3 x 2 x 4 cells in two pieces split along z (cells 0-1 and 2-3): each piece carries its
+// own faces and the global extents; the .pvtr lists the arrays and both pieces; pieces that
+// overlap, leave a gap or reach outside are refused, and no file is written.
+TEST(VtkWriter, ParallelRectilinearGridOfTwoPieces) {
+  const Grid g;
+  const fs::path d = temp_dir() / "pieces";
+  std::vector<VtkCellField> fields{
+      VtkCellField{"p", 1, [](std::size_t i, std::size_t j, std::size_t k, int) { return pressure(i, j, k); }},
+      VtkCellField{"velocity", 3, [](std::size_t, std::size_t, std::size_t, int c) { return double(c); }}};
+  std::vector<VtkPiece> pieces;
+  for (int part = 0; part < 2; ++part) {
+    VtkOptions o{.precision = VtkPrecision::float64};
+    o.piece_offset = {0, 0, 2 * part};
+    o.whole_cells = {3, 2, 4};
+    const std::vector<double> zf(g.zf.begin() + 2 * part, g.zf.begin() + 2 * part + 3);
+    const fs::path file = d / "s" / fmt::format("piece_{}.vtr", part);
+    write_vtr(file, g.xf, g.yf, zf, fields, o);
+    const ReadBack r = read_back(file);
+    EXPECT_THAT(r.xml, testing::HasSubstr("<RectilinearGrid WholeExtent=\"0 3 0 2 0 4\">"));
+    EXPECT_THAT(r.xml, testing::HasSubstr(fmt::format("<Piece Extent=\"0 3 0 2 {} {}\">", 2 * part, 2 * part + 2)));
+    EXPECT_EQ(r.values<double>("z_faces"), zf);
+    // local cell (i, j, k) of the piece holds the field's value at local (i, j, k)
+    EXPECT_EQ(r.values<double>("p")[1 + 3 * (1 + 2 * 1)], pressure(1, 1, 1));
+    pieces.push_back(VtkPiece{{0, 0, 2 * part}, {3, 2, 2}, fmt::format("s/piece_{}.vtr", part)});
+  }
+  write_pvtr(d / "s.pvtr", {3, 2, 4}, pieces, fields, VtkOptions{.precision = VtkPrecision::float64});
+  const std::string x = slurp(d / "s.pvtr");
+  EXPECT_THAT(x, testing::HasSubstr("<VTKFile type=\"PRectilinearGrid\""));
+  EXPECT_THAT(x, testing::HasSubstr("<PRectilinearGrid WholeExtent=\"0 3 0 2 0 4\" GhostLevel=\"0\">"));
+  EXPECT_THAT(x, testing::HasSubstr("<PDataArray type=\"Float64\" Name=\"p\"/>"));
+  EXPECT_THAT(x, testing::HasSubstr("<PDataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\"/>"));
+  EXPECT_THAT(x, testing::HasSubstr("<PDataArray type=\"Float64\" Name=\"z_faces\"/>"));
+  EXPECT_THAT(x, testing::HasSubstr("<Piece Extent=\"0 3 0 2 2 4\" Source=\"s/piece_1.vtr\"/>"));
+
+  auto refused = [&](std::vector<VtkPiece> bad) {
+    const fs::path p = d / "bad.pvtr";
+    EXPECT_THROW(write_pvtr(p, {3, 2, 4}, bad, fields), InputError);
+    EXPECT_FALSE(fs::exists(p));
+  };
+  refused({pieces[0]});                                                      // a gap
+  refused({pieces[0], pieces[1], VtkPiece{{0, 0, 1}, {3, 2, 1}, "x.vtr"}});  // an overlap
+  refused({pieces[0], VtkPiece{{0, 0, 2}, {3, 2, 3}, "x.vtr"}});             // outside
+  VtkOptions outside{.precision = VtkPrecision::float64};
+  outside.piece_offset = {0, 0, 3};
+  outside.whole_cells = {3, 2, 4};
+  EXPECT_THROW(
+      write_vtr(d / "bad.vtr", g.xf, g.yf, std::vector<double>(g.zf.begin(), g.zf.begin() + 3), fields, outside),
+      InputError);
+}
+
 TEST(VtkWriter, PolydataOfTaggedTriangles) {
   mesh::TriangleMesh<frame::Cfd> m;
   m.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1.0 / 3.0}};

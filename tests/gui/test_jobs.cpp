@@ -10,12 +10,14 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
 #include "../aero/shapes.hpp"
 #include "aero/aero_test.hpp"
+#include "aero/runner.hpp"
 #include "core/units.hpp"
 #include "gui/api.hpp"
 #include "gui/jobs.hpp"
@@ -582,6 +584,37 @@ TEST_F(GuiJobs, FlowSliceAndSurfacePressureOfARealRun) {
   ASSERT_GT(n_down, 0);
   EXPECT_GT(up / n_up, down / n_down + 0.1 * q);
   refused("GET", "/api/tests/real/runs/none/surface", nullptr, 404);
+
+  // the same run again on 2 MPI ranks, whose fields are .pvtr pieces: the views read from the
+  // pieces put together are those of the one-rank field (to the Float32 of the files)
+  const auto mpirun = fast::aero::find_program("mpirun");
+  if (!mpirun) GTEST_SKIP() << "no mpirun: the views of a run on several ranks are not checked";
+  const fs::path run = fs::path(t.record.folder) / t.runs[0].case_dir;
+  const std::string cmd = "cd '" + run.string() + "' && OMP_NUM_THREADS=1 '" + mpirun->string() +
+                          "' --allow-run-as-root --oversubscribe -np 2 '" + solver.string() +
+                          "' case.toml -q --no-progress -o output2 >/dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  fs::rename(run / "output", run / "output1");
+  fs::rename(run / "output2", run / "output");
+  int pvtr = 0;
+  for (const auto& e : fs::directory_iterator(run / "output" / "fields")) pvtr += e.path().extension() == ".pvtr";
+  ASSERT_GT(pvtr, 0);
+  const json s2 = call("GET", "/api/tests/real/runs/" + label + "/slice");
+  ASSERT_EQ(s2.at("nx"), s.at("nx"));
+  ASSERT_EQ(s2.at("nz"), s.at("nz"));
+  EXPECT_EQ(s2.at("solid"), s.at("solid"));
+  EXPECT_EQ(s2.at("x_m"), s.at("x_m"));
+  for (int k = 0; k < nz; ++k)
+    for (int i = 0; i < nx; ++i)
+      EXPECT_NEAR(s2.at("pressure_pa")[k][i].get<double>(), s.at("pressure_pa")[k][i].get<double>(), 1e-5 * q);
+  const json p2 = call("GET", "/api/tests/real/runs/" + label + "/surface");
+  ASSERT_EQ(p2.at("pressure_pa").size(), nt);
+  for (std::size_t k = 0; k < nt; ++k) {
+    ASSERT_EQ(p2.at("pressure_pa")[k].is_null(), p.at("pressure_pa")[k].is_null()) << k;
+    if (!p.at("pressure_pa")[k].is_null()) {
+      EXPECT_NEAR(p2.at("pressure_pa")[k].get<double>(), p.at("pressure_pa")[k].get<double>(), 1e-5 * q);
+    }
+  }
 }
 
 }  // namespace
