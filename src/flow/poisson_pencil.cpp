@@ -16,7 +16,7 @@ namespace fast::flow {
 namespace pd = poisson_detail;
 
 // Layouts (the transformed direction fastest in each):
-//   x-pencil  x_[i + nx (j + ny_l k)]      i all of x, j in y_range_, k in z_range_
+//   x-pencil  work_[i + nx (j + ny_l k)]   i all of x, j in y_range_, k in z_range_
 //   y-pencil  y_[j + ny (i + nx_y k)]      j all of y, i in xy_range_, k in z_range_
 //   z-pencil  z_[k + nz (j + ny_z i)]      k all of z, j in yz_range_, i in xy_range_
 
@@ -80,7 +80,7 @@ struct PencilPoisson::Transposer {
   MPI_Comm comm = MPI_COMM_NULL;
   int size = 1, rank = 0;
   std::vector<Box> from_box, to_box;  // per peer: my cells in its block (send), its cells in mine (receive)
-  std::vector<int> send_counts, send_displs, recv_counts, recv_displs;
+  std::vector<int> send_counts, send_displs, recv_counts, recv_displs;  // 0 to and from this rank
   std::vector<double> send, recv;
 
   ~Transposer() {
@@ -110,8 +110,9 @@ struct PencilPoisson::Transposer {
     for (int p = 0; p < size; ++p) {
       from_box[p] = intersect(mine_a, peer_b(p));
       to_box[p] = intersect(peer_a(p), mine_b);
-      send_counts[p] = static_cast<int>(from_box[p].size());
-      recv_counts[p] = static_cast<int>(to_box[p].size());
+      // the own cells go straight across (copy_own), not through the buffers
+      send_counts[p] = p == rank ? 0 : static_cast<int>(from_box[p].size());
+      recv_counts[p] = p == rank ? 0 : static_cast<int>(to_box[p].size());
       send_displs[p] = s;
       recv_displs[p] = r;
       s += send_counts[p];
@@ -140,9 +141,45 @@ struct PencilPoisson::Transposer {
         f(idx, b.hi[inner] - b.lo[inner]);
       }
   }
+  // This rank's own cells of box b straight from `in` to `out` (no buffer), in tiles of the inner
+  // and middle directions so that both the reads and the strided writes stay in cache.
+  template <class InAt, class OutAt>
+  void copy_own(const Box& b, const double* in, InAt in_at, double* out, OutAt out_at) const {
+    if (b.size() == 0) return;
+    constexpr int tile = 16;
+    const int a = inner == 2 ? 1 : 2, c = inner == 0 ? 1 : 0;  // outer, middle
+    std::array<int, 3> e_in{}, e_mid{};
+    e_in[inner] = 1;
+    e_mid[c] = 1;
+    auto at = [](auto&& f, const std::array<int, 3>& x) { return static_cast<std::ptrdiff_t>(f(x[0], x[1], x[2])); };
+    for (int p = b.lo[a]; p < b.hi[a]; ++p) {
+      std::array<int, 3> x0{};
+      x0[a] = p;
+      x0[c] = b.lo[c];
+      x0[inner] = b.lo[inner];
+      std::array<int, 3> xi = x0, xm = x0;
+      xi[inner] += 1;
+      xm[c] += 1;
+      // offsets are affine in each index within a plane of the box (pure index formulas)
+      const std::ptrdiff_t i0 = at(in_at, x0), o0 = at(out_at, x0);
+      const std::ptrdiff_t in_t = at(in_at, xi) - i0, in_q = at(in_at, xm) - i0;
+      const std::ptrdiff_t out_t = at(out_at, xi) - o0, out_q = at(out_at, xm) - o0;
+      const int nq = b.hi[c] - b.lo[c], nt = b.hi[inner] - b.lo[inner];
+      for (int qq = 0; qq < nq; qq += tile)
+        for (int tt = 0; tt < nt; tt += tile) {
+          const int q_end = std::min(nq, qq + tile), t_end = std::min(nt, tt + tile);
+          for (int q = qq; q < q_end; ++q) {
+            const double* src = in + i0 + q * in_q;
+            double* dst = out + o0 + q * out_q;
+            for (int t = tt; t < t_end; ++t) dst[t * out_t] = src[t * in_t];
+          }
+        }
+    }
+  }
+
   // forward: layout a -> b; otherwise b -> a (the same boxes, the roles swapped). in_at / out_at:
   // global (i, j, k) -> offset in the layout of `in` / `out`; in_step / out_step: the offset of
-  // one step along `inner` there.
+  // one step along `inner` there. The rank's own cells go straight across (copy_own).
   template <class InAt, class OutAt>
   void run(const double* in, InAt in_at, std::size_t in_step, double* out, OutAt out_at, std::size_t out_step,
            bool forward) {
@@ -154,18 +191,19 @@ struct PencilPoisson::Transposer {
     const auto& rd = forward ? recv_displs : send_displs;
     std::vector<double>& sb = forward ? send : recv;
     std::vector<double>& rb = forward ? recv : send;
+    copy_own(pack_box[static_cast<std::size_t>(rank)], in, in_at, out, out_at);
+    if (size == 1) return;
     for (int p = 0; p < size; ++p) {
+      if (p == rank) continue;
       double* o = sb.data() + sd[p];
       walk_runs(pack_box[p], [&](const std::array<int, 3>& x, int count) {
         const double* src = in + in_at(x[0], x[1], x[2]);
         for (int t = 0; t < count; ++t) *o++ = src[t * in_step];
       });
     }
-    if (size > 1)
-      MPI_Alltoallv(sb.data(), sc.data(), sd.data(), MPI_DOUBLE, rb.data(), rc.data(), rd.data(), MPI_DOUBLE, comm);
-    else
-      rb = sb;
+    MPI_Alltoallv(sb.data(), sc.data(), sd.data(), MPI_DOUBLE, rb.data(), rc.data(), rd.data(), MPI_DOUBLE, comm);
     for (int p = 0; p < size; ++p) {
+      if (p == rank) continue;
       const double* o = rb.data() + rd[p];
       walk_runs(unpack_box[p], [&](const std::array<int, 3>& x, int count) {
         double* dst = out + out_at(x[0], x[1], x[2]);
@@ -194,11 +232,10 @@ PencilPoisson::PencilPoisson(const std::array<PoissonAxis, 3>& axes, const Block
   z_range_ = {block.offset[2], block.local[2]};
   xy_range_ = split_range(n_[0], py, cy);  // x on the y- and z-pencils: split the way y was
   yz_range_ = split_range(n_[1], pz, cz);  // y on the z-pencil: split the way z was
-  x_.assign(static_cast<std::size_t>(n_[0]) * y_range_[1] * z_range_[1], 0.0);
-  work_.assign(x_.size(), 0.0);
+  work_.assign(static_cast<std::size_t>(n_[0]) * y_range_[1] * z_range_[1], 0.0);  // the x-pencil
   y_.assign(static_cast<std::size_t>(n_[1]) * xy_range_[1] * z_range_[1], 0.0);
   z_.assign(static_cast<std::size_t>(n_[2]) * yz_range_[1] * xy_range_[1], 0.0);
-  line_[0] = std::make_unique<Line>(axes[0], x_.data(), y_range_[1] * z_range_[1], lambda_[0]);
+  line_[0] = std::make_unique<Line>(axes[0], work_.data(), y_range_[1] * z_range_[1], lambda_[0]);
   line_[1] = std::make_unique<Line>(axes[1], y_.data(), xy_range_[1] * z_range_[1], lambda_[1]);
   line_[2] = std::make_unique<Line>(axes[2], z_.data(), yz_range_[1] * xy_range_[1], lambda_[2]);
   scale_ = 1.0 / (line_[0]->norm() * line_[1]->norm() * line_[2]->norm());
@@ -241,8 +278,8 @@ std::string PencilPoisson::method() const {
 }
 
 void PencilPoisson::solve(std::span<double> f) {
-  if (f.size() != x_.size())
-    throw RuntimeError(fmt::format("pressure solver: {} values given for a pencil of {}", f.size(), x_.size()));
+  if (f.size() != work_.size())
+    throw RuntimeError(fmt::format("pressure solver: {} values given for a pencil of {}", f.size(), work_.size()));
   const int nx = n_[0], ny = n_[1], nz = n_[2];
   const int y0 = y_range_[0], nyl = y_range_[1], z0 = z_range_[0];
   const int x0y = xy_range_[0], nxy = xy_range_[1], y0z = yz_range_[0], nyz = yz_range_[1];
@@ -261,9 +298,11 @@ void PencilPoisson::solve(std::span<double> f) {
   // steps along x in the x- and y-pencils (the x<->y exchange walks x), along y in the y- and
   // z-pencils (the y<->z exchange walks y)
   const std::size_t x_in_y = static_cast<std::size_t>(ny), y_in_z = static_cast<std::size_t>(nz);
-  std::copy(f.begin(), f.end(), x_.begin());
-  line_[0]->apply(x_.data(), true);
-  xy_->run(x_.data(), at_x, 1, y_.data(), at_y, x_in_y, true);
+  // the x-pencil is the workspace (the x transforms are planned on it): no copy when f is it
+  double* x = work_.data();
+  if (f.data() != x) std::copy(f.begin(), f.end(), x);
+  line_[0]->apply(x, true);
+  xy_->run(x, at_x, 1, y_.data(), at_y, x_in_y, true);
   line_[1]->apply(y_.data(), true);
   yz_->run(y_.data(), at_y, 1, z_.data(), at_z, y_in_z, true);
   line_[2]->apply(z_.data(), true);
@@ -280,9 +319,9 @@ void PencilPoisson::solve(std::span<double> f) {
   line_[2]->apply(z_.data(), false);
   yz_->run(z_.data(), at_z, y_in_z, y_.data(), at_y, 1, false);
   line_[1]->apply(y_.data(), false);
-  xy_->run(y_.data(), at_y, x_in_y, x_.data(), at_x, 1, false);
-  line_[0]->apply(x_.data(), false);
-  std::copy(x_.begin(), x_.end(), f.begin());
+  xy_->run(y_.data(), at_y, x_in_y, x, at_x, 1, false);
+  line_[0]->apply(x, false);
+  if (f.data() != x) std::copy(work_.begin(), work_.end(), f.begin());
 }
 
 }  // namespace fast::flow

@@ -48,7 +48,7 @@ class PencilPoisson {
   // rank of the block's communicator calls it.
   void solve(std::span<double> f_in_p_out);
   // Doubles of this rank's array (nx * ny_local * nz_local).
-  std::size_t local_size() const { return x_.size(); }
+  std::size_t local_size() const { return work_.size(); }
   // An array of local_size() doubles owned by the solver, to fill with f and solve in place.
   std::span<double> workspace() { return work_; }
   // One line: the transform per direction and the pencil layout.
@@ -63,8 +63,7 @@ class PencilPoisson {
   Block block_;
   std::array<int, 3> n_{};
   std::array<std::vector<double>, 3> lambda_;  // eigenvalues per direction in transformed order [1/m^2]
-  std::vector<double> x_, y_, z_;              // the three pencil layouts (see poisson_pencil.cpp)
-  std::vector<double> work_;                   // workspace()
+  std::vector<double> work_, y_, z_;           // the x-pencil (workspace()), the y- and z-pencils (poisson_pencil.cpp)
   std::array<std::unique_ptr<Line>, 3> line_;
   std::unique_ptr<Transposer> xy_, yz_;
   std::array<int, 2> y_range_{}, z_range_{};    // this rank's y and z cells on the x-pencil
