@@ -1,6 +1,7 @@
 #include "flow/sgs_dynamic_vreman.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include <cmath>
 #include <vector>
@@ -132,21 +133,29 @@ DynamicVremanResult dynamic_vreman_coefficient(const DynamicVremanInput& in, con
   {
     std::array<FieldView, nq> q;
     for (int i = 0; i < nq; ++i) q[static_cast<std::size_t>(i)] = raw[static_cast<std::size_t>(i)].view();
-#pragma omp parallel for schedule(static) if (cells > 4096)
-    for (int k = 0; k < nz; ++k)
-      for (int j = 0; j < ny; ++j)
-        for (int i = 0; i < nx; ++i) {
-          const GradientTensor alpha = in.sample(i, j, k);
-          const auto ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>(j),
-                     uk = static_cast<std::size_t>(k);
-          const double pi_g = vreman_operator(alpha, {in.dx[ui], in.dy[uj], in.dz[uk]});
-          for (int a = 0; a < 3; ++a)
-            for (int c = 0; c < 3; ++c)
-              q[static_cast<std::size_t>(3 * a + c)](i, j, k) =
-                  alpha[static_cast<std::size_t>(a)][static_cast<std::size_t>(c)];
-          q[9](i, j, k) = gradient_norm_squared(alpha);
-          q[10](i, j, k) = pi_g * strain_squared(alpha);
+    const bool rows = in.sample_row && in.row_work.size() >= static_cast<std::size_t>(omp_get_max_threads()) *
+                                                                 static_cast<std::size_t>(nx);
+#pragma omp parallel if (cells > 4096)
+    {
+      GradientTensor* row = rows ? in.row_work.data() + static_cast<std::size_t>(omp_get_thread_num()) * nx : nullptr;
+#pragma omp for schedule(static)
+      for (int k = 0; k < nz; ++k)
+        for (int j = 0; j < ny; ++j) {
+          if (rows) in.sample_row(j, k, row);
+          for (int i = 0; i < nx; ++i) {
+            const GradientTensor alpha = rows ? row[i] : in.sample(i, j, k);
+            const auto ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>(j),
+                       uk = static_cast<std::size_t>(k);
+            const double pi_g = vreman_operator(alpha, {in.dx[ui], in.dy[uj], in.dz[uk]});
+            for (int a = 0; a < 3; ++a)
+              for (int c = 0; c < 3; ++c)
+                q[static_cast<std::size_t>(3 * a + c)](i, j, k) =
+                    alpha[static_cast<std::size_t>(a)][static_cast<std::size_t>(c)];
+            q[9](i, j, k) = gradient_norm_squared(alpha);
+            q[10](i, j, k) = pi_g * strain_squared(alpha);
+          }
         }
+    }
   }
   for (auto& f : raw) exchange_halos(f, b);
 

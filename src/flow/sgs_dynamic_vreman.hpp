@@ -49,6 +49,10 @@ struct DynamicVremanInput {
   std::span<const double> dx, dy, dz;   // m, widths of the block's cells (sizes local[0], [1], [2])
   std::span<const std::uint8_t> fluid;  // 1 = fluid (averaged), index i + nx*(j + ny*k); empty: every cell
   std::function<GradientTensor(int i, int j, int k)> sample;  // α of an interior cell of the block, 1/s
+  // Optional, faster: α of every cell of row (j, k) into row[0..nx), the same values as sample();
+  // row_work holds nx tensors per OpenMP thread for it.
+  std::function<void(int j, int k, GradientTensor* row)> sample_row;
+  std::span<GradientTensor> row_work;
 };
 
 struct DynamicVremanOptions {

@@ -64,6 +64,45 @@ class CellGradientKernel {
     return a;
   }
 
+  // Kernel 2 along a row: out[i] = gradient(u, i, j, k) for every cell i of row (j, k), bitwise the
+  // same values, with the row's y and z neighbours looked up once (the subgrid models' fast path).
+  void gradient_row(const VelocityField& u, int j, int k, GradientTensor* out) const {
+    const int nx = local_[0];
+    const ConstFieldView fu = u[0].view(), fv = u[1].view(), fw = u[2].view();
+    const double* u0 = fu.p + fu.offset(0, j, k);
+    const double* u1 = fv.p + fv.offset(0, j, k);
+    const double* u2 = fw.p + fw.offset(0, j, k);
+    const double* u1_low = fv.p + fv.offset(0, low_face_[1][static_cast<std::size_t>(j)], k);
+    const double* u2_low = fw.p + fw.offset(0, j, low_face_[2][static_cast<std::size_t>(k)]);
+    const double iwy = inv_width_[1][static_cast<std::size_t>(j)], iwz = inv_width_[2][static_cast<std::size_t>(k)];
+    const std::ptrdiff_t c0 = centre_[0].view().offset(0, j, k);
+    const double* cu = centre_[0].view().p + c0;
+    const double* cv = centre_[1].view().p + c0;
+    const double* cw = centre_[2].view().p + c0;
+    const std::ptrdiff_t hy = hi_step_[1][static_cast<std::size_t>(j)], ly = lo_step_[1][static_cast<std::size_t>(j)];
+    const std::ptrdiff_t hz = hi_step_[2][static_cast<std::size_t>(k)], lz = lo_step_[2][static_cast<std::size_t>(k)];
+    const double idy = inv_dist_[1][static_cast<std::size_t>(j)], idz = inv_dist_[2][static_cast<std::size_t>(k)];
+    const int* lfx = low_face_[0].data();
+    const double* iwx = inv_width_[0].data();
+    const std::ptrdiff_t *hx = hi_step_[0].data(), *lx = lo_step_[0].data();
+    const double* idx = inv_dist_[0].data();
+    for (int i = 0; i < nx; ++i) {
+      GradientTensor& a = out[i];
+      a[0][0] = (u0[i] - u0[lfx[i]]) * iwx[i];
+      a[1][1] = (u1[i] - u1_low[i]) * iwy;
+      a[2][2] = (u2[i] - u2_low[i]) * iwz;
+      a[0][1] = (cv[i + hx[i]] - cv[i + lx[i]]) * idx[i];
+      a[0][2] = (cw[i + hx[i]] - cw[i + lx[i]]) * idx[i];
+      a[1][0] = (cu[i + hy] - cu[i + ly]) * idy;
+      a[1][2] = (cw[i + hy] - cw[i + ly]) * idy;
+      a[2][0] = (cu[i + hz] - cu[i + lz]) * idz;
+      a[2][1] = (cv[i + hz] - cv[i + lz]) * idz;
+      if (has_offset_)
+        for (int di = 0; di < 3; ++di)
+          for (int dj = 0; dj < 3; ++dj) a[di][dj] += offset_[di][dj];
+    }
+  }
+
   // A constant tensor added to every gradient (1/s): the rotation of a turning frame.
   void set_offset(const GradientTensor& w) {
     offset_ = w;

@@ -1,6 +1,7 @@
 #include "flow/sgs_models.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include "core/error.hpp"
 
@@ -69,6 +70,11 @@ VremanModel::VremanModel(VremanSettings s) : settings_(s), coefficient_(s.consta
                                                         s.constant, s.test_filter_ratio, s.update_every)});
 }
 
+void VremanModel::reserve_rows(int nx) {
+  const auto need = static_cast<std::size_t>(omp_get_max_threads()) * static_cast<std::size_t>(nx);
+  if (row_work_.size() < need) row_work_.resize(need);  // once: the gradients of one row per thread
+}
+
 void VremanModel::compute(const Block& b, const VelocityField& u, Field& nu_t) {
   const int nx = b.local[0], ny = b.local[1], nz = b.local[2];
   const auto cells = static_cast<std::size_t>(b.cells());
@@ -101,6 +107,9 @@ void VremanModel::compute(const Block& b, const VelocityField& u, Field& nu_t) {
     in.dz = {wz, static_cast<std::size_t>(nz)};
     in.fluid = fluid_;
     in.sample = [&](int i, int j, int k) { return grad.gradient(u, i, j, k); };
+    in.sample_row = [&](int j, int k, GradientTensor* row) { grad.gradient_row(u, j, k, row); };
+    reserve_rows(nx);
+    in.row_work = row_work_;
     if (!(viscosity_ > 0))
       throw RuntimeError("dynamic Vreman model: the molecular viscosity was not set (VremanModel::set_viscosity)");
     last_ =
@@ -111,16 +120,27 @@ void VremanModel::compute(const Block& b, const VelocityField& u, Field& nu_t) {
 
   // 2. ν_t = C Π in fluid cells, 0 in solid ones
   const double c = coefficient_;
-#pragma omp parallel for schedule(static)
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        const std::size_t cell =
-            static_cast<std::size_t>(i) + static_cast<std::size_t>(nx) * (j + static_cast<std::size_t>(ny) * k);
-        nu_t(i, j, k) = (!solid_.empty() && solid_[cell]) || c == 0.0
-                            ? 0.0
-                            : c * vreman_operator(grad.gradient(u, i, j, k), {wx[i], wy[j], wz[k]});
+  if (c == 0.0) {  // no gradients were loaded
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) nu_t(i, j, k) = 0.0;
+    return;
+  }
+  reserve_rows(nx);
+#pragma omp parallel
+  {
+    GradientTensor* row = row_work_.data() + static_cast<std::size_t>(omp_get_thread_num()) * nx;
+#pragma omp for schedule(static)
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j) {
+        grad.gradient_row(u, j, k, row);
+        const std::size_t first = static_cast<std::size_t>(nx) * (j + static_cast<std::size_t>(ny) * k);
+        for (int i = 0; i < nx; ++i)
+          nu_t(i, j, k) = !solid_.empty() && solid_[first + static_cast<std::size_t>(i)]
+                              ? 0.0
+                              : c * vreman_operator(row[i], {wx[i], wy[j], wz[k]});
       }
+  }
 }
 
 }  // namespace fast::flow

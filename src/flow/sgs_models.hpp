@@ -71,8 +71,10 @@ class VremanModel : public EddyViscosityModel {
   DynamicVremanResult last_{};
   long long calls_ = 0;
   std::optional<CellGradientKernel> gradients_;  // built for the block of the first compute()
-  std::vector<Field> dynamic_work_;              // dynamic: the procedure's 11 ghosted fields
-  GradientTensor frame_gradient_{};              // W of the frame's rotation (zero: inertial)
+  std::vector<GradientTensor> row_work_;         // one row of gradients per OpenMP thread
+  void reserve_rows(int nx);
+  std::vector<Field> dynamic_work_;  // dynamic: the procedure's 11 ghosted fields
+  GradientTensor frame_gradient_{};  // W of the frame's rotation (zero: inertial)
 };
 
 }  // namespace fast::flow
