@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iterator>
 #include <memory>
+#include <optional>
 #include <regex>
 #include <thread>
 
@@ -377,6 +378,16 @@ std::string attribute(const std::string& tag, const std::string& key) {
   return tag.substr(from, tag.find('"', from) - from);
 }
 
+// The six integers of attribute `key` ("WholeExtent", "<Piece Extent") of a VTK file's text.
+std::optional<std::array<int, 6>> extent_of(const std::string& s, const std::string& key) {
+  const auto w = s.find(key + "=\"");
+  std::array<int, 6> e{};
+  if (w == std::string::npos ||
+      std::sscanf(s.c_str() + w + key.size() + 2, "%d %d %d %d %d %d", &e[0], &e[1], &e[2], &e[3], &e[4], &e[5]) != 6)
+    return std::nullopt;
+  return e;
+}
+
 Vtr read_vtr(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   const std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -389,11 +400,9 @@ Vtr read_vtr(const fs::path& file) {
   const std::size_t base = underscore + 1;
   Vtr v;
   {
-    const auto w = s.find("<Piece Extent=\"");
-    int e[6] = {};
-    if (w == std::string::npos ||
-        std::sscanf(s.c_str() + w + 15, "%d %d %d %d %d %d", &e[0], &e[1], &e[2], &e[3], &e[4], &e[5]) != 6)
-      return fail("no piece extent");
+    const auto x = extent_of(s, "<Piece Extent");
+    if (!x) return fail("no piece extent");
+    const auto& e = *x;
     v.nx = e[1] - e[0];
     v.ny = e[3] - e[2];
     v.nz = e[5] - e[4];
@@ -444,11 +453,9 @@ Vtr read_field(const fs::path& file) {
   auto fail = [&](const std::string& why) -> Vtr { throw RuntimeError(fmt::format("{}: {}", file.string(), why)); };
   Vtr all;
   {
-    const auto w = s.find("WholeExtent=\"");
-    int e[6] = {};
-    if (w == std::string::npos ||
-        std::sscanf(s.c_str() + w + 13, "%d %d %d %d %d %d", &e[0], &e[1], &e[2], &e[3], &e[4], &e[5]) != 6)
-      return fail("no WholeExtent");
+    const auto x = extent_of(s, "WholeExtent");
+    if (!x) return fail("no WholeExtent");
+    const auto& e = *x;
     all.nx = e[1] - e[0];
     all.ny = e[3] - e[2];
     all.nz = e[5] - e[4];

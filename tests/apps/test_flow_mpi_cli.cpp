@@ -250,6 +250,18 @@ void expect_states_close(const fs::path& a, const fs::path& b) {
   EXPECT_LE(worst, tolerance) << a << " vs " << b;
 }
 
+// fast-flow on 2 ranks, each under a shell that records its own exit code (rc.<rank>), with mpirun
+// told not to kill the job at the first non-zero exit (a rank left waiting hangs the test). env:
+// variables set for the ranks.
+fast::test::CliResult run_two_ranks_recording(const fs::path& dir, const std::string& env, const std::string& args) {
+  return run_cli(dir,
+                 "OMP_NUM_THREADS=1 " + env + " " + MPIEXEC +
+                     " --allow-run-as-root --oversubscribe --mca orte_abort_on_non_zero_status 0 -np 2 "
+                     "sh -c '\"$0\" \"$@\"; echo $? > rc.$OMPI_COMM_WORLD_RANK' " +
+                     FAST_FLOW_BINARY,
+                 args);
+}
+
 // Lines of the error stream that are the program's errors ("error: ...").
 int error_lines(const std::string& err) {
   int n = 0;
@@ -647,8 +659,7 @@ TEST(FlowMpiCli, SigtermToOneRankStopsBothAndTheRunResumes) {
 }
 
 // Bad input on several ranks: one error line (rank 0's), the same non-zero exit on every rank, no
-// output folder. Each rank runs under a shell that records its own exit code (rc.<rank>), and mpirun is told
-// not to kill the job at the first non-zero exit, so a rank left waiting would hang the test.
+// output folder (each rank's exit code recorded by run_two_ranks_recording).
 TEST(FlowMpiCli, BadInputOnSeveralRanksIsOneLineAndWritesNothing) {
   const fs::path dir = fresh_dir("bad");
   write_case(dir, taylor_green);
@@ -662,12 +673,7 @@ TEST(FlowMpiCli, BadInputOnSeveralRanksIsOneLineAndWritesNothing) {
         Bad{"--ranks-layout 2by1", "--ranks-layout", 2}, Bad{"--restart", "--restart", 2}}) {
     SCOPED_TRACE(bad.args);
     for (int rank : {0, 1}) fs::remove(dir / ("rc." + std::to_string(rank)));
-    const auto r = run_cli(dir,
-                           std::string("OMP_NUM_THREADS=1 ") + MPIEXEC +
-                               " --allow-run-as-root --oversubscribe --mca orte_abort_on_non_zero_status 0 -np 2 "
-                               "sh -c '\"$0\" \"$@\"; echo $? > rc.$OMPI_COMM_WORLD_RANK' " +
-                               FAST_FLOW_BINARY,
-                           bad.case_file + " --no-progress -q -o out " + bad.args);
+    const auto r = run_two_ranks_recording(dir, "", bad.case_file + " --no-progress -q -o out " + bad.args);
     for (int rank : {0, 1}) {
       const std::string code = slurp(dir / ("rc." + std::to_string(rank)));
       EXPECT_EQ(code, std::to_string(bad.code) + "\n") << "rank " << rank << ": " << r.err;
@@ -697,12 +703,8 @@ TEST(FlowMpiCli, RanksLayoutSplitsAlongZ) {
 TEST(FlowMpiCli, AFailedWriteOnRankZeroStopsEveryRank) {
   const fs::path dir = fresh_dir("full");
   write_case(dir, taylor_green);
-  const auto r = run_cli(dir,
-                         std::string("OMP_NUM_THREADS=1 FAST_FAULT_FULL_DISK=checkpoint.bin:2 ") + MPIEXEC +
-                             " --allow-run-as-root --oversubscribe --mca orte_abort_on_non_zero_status 0 -np 2 "
-                             "sh -c '\"$0\" \"$@\"; echo $? > rc.$OMPI_COMM_WORLD_RANK' " +
-                             FAST_FLOW_BINARY,
-                         "case.toml --no-progress -q -o out --set output.checkpoint_every=5");
+  const auto r = run_two_ranks_recording(dir, "FAST_FAULT_FULL_DISK=checkpoint.bin:2",
+                                         "case.toml --no-progress -q -o out --set output.checkpoint_every=5");
   for (int rank : {0, 1}) EXPECT_EQ(slurp(dir / ("rc." + std::to_string(rank))), "1\n") << "rank " << rank << r.err;
   EXPECT_EQ(error_lines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
@@ -717,12 +719,8 @@ TEST(FlowMpiCli, AFailedWriteOnRankZeroStopsEveryRank) {
 TEST(FlowMpiCli, AFailedFieldPieceOnRankOneStopsEveryRank) {
   const fs::path dir = fresh_dir("piece");
   write_case(dir, taylor_green);
-  const auto r = run_cli(dir,
-                         std::string("OMP_NUM_THREADS=1 FAST_FAULT_FULL_DISK=piece_0001.vtr:2 ") + MPIEXEC +
-                             " --allow-run-as-root --oversubscribe --mca orte_abort_on_non_zero_status 0 -np 2 "
-                             "sh -c '\"$0\" \"$@\"; echo $? > rc.$OMPI_COMM_WORLD_RANK' " +
-                             FAST_FLOW_BINARY,
-                         "case.toml --no-progress -q -o out");
+  const auto r =
+      run_two_ranks_recording(dir, "FAST_FAULT_FULL_DISK=piece_0001.vtr:2", "case.toml --no-progress -q -o out");
   for (int rank : {0, 1}) EXPECT_EQ(slurp(dir / ("rc." + std::to_string(rank))), "1\n") << "rank " << rank << r.err;
   EXPECT_EQ(error_lines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("piece_0001.vtr"), std::string::npos) << r.err;
