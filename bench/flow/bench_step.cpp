@@ -5,12 +5,13 @@
 //                convective outflow in x, free slip in y and z, a noisy free stream
 //   vreman       the tgv128 box with the Vreman subgrid model (c = 0.07), the cost of LES
 //   dynamic      the same with the dynamic Vreman model (the global coefficient every step)
+//   vreman-step  vreman with ν_t once per step ([les] nu_t_update = "step")
 // with 1 and 2 threads, split into momentum (convection + diffusion), the subgrid model's ν_t,
 // pressure solve and the rest;
 // in the same run, one FFTW forward + inverse 3-D real transform of the same size and a STREAM
 // triad, so that the numbers read as ratios that hold on any machine.
 //
-//   bench_step [--steps N] [--case tgv128|stretched|rotating|vreman|dynamic|all] [--threads 1,2] [--small]
+//   bench_step [--steps N] [--case tgv128|stretched|rotating|vreman|dynamic|vreman-step|all] [--threads 1,2] [--small]
 // (--small: 64^3 and 128 x 64 x 64, for a quick check). Prints a Markdown table.
 #include <fftw3.h>
 #include <omp.h>
@@ -131,7 +132,7 @@ Result run(const std::string& which, bool small, int threads, int steps) {
   SolverSettings st;
   InitialCondition ic;
   st.cfl = 0.5;
-  if (which == "tgv128" || which == "vreman" || which == "dynamic") {
+  if (which == "tgv128" || which == "vreman" || which == "dynamic" || which == "vreman-step") {
     const int n = small ? 64 : 128;
     g = Grid({uniform(n, L), uniform(n, L), uniform(n, L)});
     st.nu = 1.0 / 1600.0;
@@ -153,10 +154,11 @@ Result run(const std::string& which, bool small, int threads, int steps) {
   }
   const double rss0 = current_rss_bytes();
   FlowSolver s(g, bc, st);
-  if (which == "vreman" || which == "dynamic") {
+  if (which == "vreman" || which == "dynamic" || which == "vreman-step") {
     auto model = std::make_unique<VremanModel>(VremanSettings{.dynamic = which == "dynamic", .update_every = 3});
     model->set_viscosity(st.nu);
-    s.set_eddy_viscosity(std::move(model));
+    s.set_eddy_viscosity(std::move(model), which == "vreman-step" ? FlowSolver::EddyViscosityUpdate::once_per_step
+                                                                  : FlowSolver::EddyViscosityUpdate::every_stage);
   }
   apply_initial_condition(ic, s);
   s.step(s.next_dt());  // warm-up (first touch, caches)
@@ -202,7 +204,8 @@ int main(int argc, char** argv) {
       }
     } else {
       std::printf(
-          "usage: bench_step [--steps N] [--case tgv128|stretched|rotating|vreman|dynamic|all] [--threads 1,2] "
+          "usage: bench_step [--steps N] [--case tgv128|stretched|rotating|vreman|dynamic|vreman-step|all] [--threads "
+          "1,2] "
           "[--small]\n");
       return 2;
     }
@@ -213,7 +216,7 @@ int main(int argc, char** argv) {
       "growth) "
       "| FFTW r2c+c2r pair (ms) | pressure solve / FFTW pair | STREAM triad (GB/s) |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  for (const std::string c : {"tgv128", "stretched", "rotating", "vreman", "dynamic"}) {
+  for (const std::string c : {"tgv128", "stretched", "rotating", "vreman", "dynamic", "vreman-step"}) {
     if (which != "all" && which != c) continue;
     for (int t : threads) {
       Result r = run(c, small, t, steps);

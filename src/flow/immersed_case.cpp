@@ -64,7 +64,9 @@ ImmersedCase read_immersed_case(const Section& root, const std::filesystem::path
                                   : (model == "dynamic-vreman" ? LesCase::Model::dynamic_vreman : LesCase::Model::none);
   c.les.vreman.constant = les.real("constant", {.def = vreman_default_constant, .min = 0.0});
   c.les.vreman.test_filter_ratio = les.real("test_filter_ratio", {.def = 2.0, .min = 1.0, .min_open = true});
-  c.les.vreman.update_every = static_cast<int>(les.integer("update_every", {.def = 3, .min = 1}));
+  c.les.once_per_step = les.text("nu_t_update", {.def = "stage", .choices = {"stage", "step"}}) == "step";
+  c.les.vreman.update_every =
+      static_cast<int>(les.integer("update_every", {.def = c.les.once_per_step ? 1 : 3, .min = 1}));
   c.les.vreman.dynamic = c.les.model == LesCase::Model::dynamic_vreman;
 
   const Section forces = root.section("forces");
@@ -168,7 +170,8 @@ ImmersedSetup setup_immersed(const ImmersedCase& c, FlowSolver& solver) {
     if (!s.bodies.empty()) model->set_solid_cells(s.mask.solid_cells_mask(solver.block().offset, solver.block().local));
     model->set_frame_rotation(solver.boundaries().frame.rotation);
     s.les = model.get();
-    solver.set_eddy_viscosity(std::move(model));
+    solver.set_eddy_viscosity(std::move(model), c.les.once_per_step ? FlowSolver::EddyViscosityUpdate::once_per_step
+                                                                    : FlowSolver::EddyViscosityUpdate::every_stage);
   }
   return s;
 }

@@ -19,7 +19,11 @@
 //   model = "none"              "none" (DNS), "vreman", "dynamic-vreman"
 //   constant = 0.07             c of the fixed Vreman model, >= 0
 //   test_filter_ratio = 2.0     dynamic: Δ̃/Δ, > 1
-//   update_every = 3            dynamic: compute() calls between updates of C (3 = once per step)
+//   update_every = 3            dynamic: evaluations of ν_t between updates of C (3 = once per
+//                               step; with nu_t_update = "step" the default is 1, once per step)
+//   nu_t_update = "stage"       "stage": ν_t from the velocity of every RK stage; "step": once per
+//                               step from its initial velocity, kept over its three stages (the
+//                               subgrid cost / 3)
 //
 //   [forces]
 //   min_fluid_cells = 2         fluid cells required between a body and a non-periodic boundary
@@ -67,6 +71,7 @@ struct LesCase {
   enum class Model { none, vreman, dynamic_vreman };
   Model model = Model::none;
   VremanSettings vreman;
+  bool once_per_step = false;  // nu_t_update = "step"
 };
 
 // [forces.reference] as given (absent values take their defaults in resolve_force_reference()).

@@ -72,8 +72,9 @@ void FlowSolver::correct_from_flat(std::span<const double> phi, double scale) {
 
 FlowSolver::~FlowSolver() = default;
 
-void FlowSolver::set_eddy_viscosity(std::unique_ptr<EddyViscosityModel> model) {
+void FlowSolver::set_eddy_viscosity(std::unique_ptr<EddyViscosityModel> model, EddyViscosityUpdate update) {
   nu_model_ = std::move(model);
+  nu_update_ = update;
   if (nu_model_) {
     nu_eff_ = Field(block_.local, 1, settings_.nu);
     nu_t_ = Field(block_.local, 1, 0.0);
@@ -151,7 +152,7 @@ void FlowSolver::stage(int k, double dt) {
   // 1-3. eddy viscosity, then the explicit right-hand side R_k of u_{k-1} fused with the update
   //      u* = u_{k-1} + dt (gamma_k R_k + zeta_k R_{k-1}) + alpha_k dt f into u_next_; outflow
   //      faces advanced from the old values; then u* becomes the state
-  if (nu_model_) {
+  if (nu_model_ && (k == 0 || nu_update_ == EddyViscosityUpdate::every_stage)) {
     fill_viscosity();
     timings_.subgrid_s += seconds_since(t0);
     t0 = clock_type::now();

@@ -98,8 +98,13 @@ class FlowSolver {
     return pencil_poisson_ ? 3 * pencil_poisson_->bytes_sent_per_solve() : 0;
   }
 
-  // Extension points (hooks.hpp). The solver owns them.
-  void set_eddy_viscosity(std::unique_ptr<EddyViscosityModel> model);
+  // Extension points (hooks.hpp). The solver owns them. update: ν_t from the velocity of every RK
+  // stage (three evaluations a step), or once per step from the step's initial velocity and kept
+  // for its three stages ([les] nu_t_update = "step", the cheaper choice, as OpenFOAM updates ν_t
+  // once per time step).
+  enum class EddyViscosityUpdate { every_stage, once_per_step };
+  void set_eddy_viscosity(std::unique_ptr<EddyViscosityModel> model,
+                          EddyViscosityUpdate update = EddyViscosityUpdate::every_stage);
   void set_forcing(std::unique_ptr<ForcingHook> hook);
   // Faces the rotating frame's Coriolis term leaves out (flow/rotating_frame.hpp): the bodies' solid faces.
   // The faces are the whole grid's; the solver keeps those of its block.
@@ -170,6 +175,7 @@ class FlowSolver {
   std::unique_ptr<PencilPoisson> pencil_poisson_;  // several ranks: the pencil solver
   Field phi_;                                      // several ranks: phi with halos for the correction
   std::unique_ptr<EddyViscosityModel> nu_model_;
+  EddyViscosityUpdate nu_update_ = EddyViscosityUpdate::every_stage;
   std::unique_ptr<ForcingHook> forcing_;
   std::vector<BodyLoad> loads_;
   std::vector<std::array<int, 4>> frame_exempt_;  // solid faces {d, i, j, k} without the Coriolis term

@@ -84,6 +84,25 @@ update_every = 6
   EXPECT_TRUE(s.bodies[1].reference_point.isApprox(Eigen::Vector3d(2.5, 1.1, 1.0)));
 }
 
+// nu_t_update = "step": ν_t once per step, and the dynamic coefficient then at every evaluation
+// unless update_every says otherwise; the default stays "stage" with update_every = 3.
+TEST(ImmersedCase, EddyViscosityOncePerStep) {
+  auto read = [](const std::string& toml) {
+    Config cfg = Config::from_string(toml, "case.toml");
+    const ImmersedCase c = read_immersed_case(cfg.root(), folder());
+    cfg.finish();
+    return c.les;
+  };
+  const LesCase step = read("[les]\nmodel = \"dynamic-vreman\"\nnu_t_update = \"step\"\n");
+  EXPECT_TRUE(step.once_per_step);
+  EXPECT_EQ(step.vreman.update_every, 1);
+  EXPECT_EQ(read("[les]\nmodel = \"dynamic-vreman\"\nnu_t_update = \"step\"\nupdate_every = 2\n").vreman.update_every,
+            2);
+  const LesCase stage = read("[les]\nmodel = \"dynamic-vreman\"\n");
+  EXPECT_FALSE(stage.once_per_step);
+  EXPECT_EQ(stage.vreman.update_every, 3);
+}
+
 TEST(ImmersedCase, BadInputNamesTheLine) {
   EXPECT_THAT(error_of("[[body]]\nname = \"a b\"\nmesh = \"cube.stl\"\n"), HasSubstr("case.toml:2: body"));
   EXPECT_THAT(error_of("[[body]]\nname = \"a b\"\nmesh = \"cube.stl\"\n"), HasSubstr("letters, digits and '_'"));
@@ -94,6 +113,7 @@ TEST(ImmersedCase, BadInputNamesTheLine) {
   EXPECT_THAT(error_of("[[body]]\nname = \"a\"\nmesh = \"cube.stl\"\nscale = 0.0\n"), HasSubstr("scale"));
   EXPECT_THAT(error_of("[les]\nmodel = \"smagorinsky\"\n"), HasSubstr("les.model"));
   EXPECT_THAT(error_of("[les]\nmodle = \"vreman\"\n"), HasSubstr("unknown key"));
+  EXPECT_THAT(error_of("[les]\nmodel = \"vreman\"\nnu_t_update = \"substep\"\n"), HasSubstr("les.nu_t_update"));
   EXPECT_THAT(error_of("[[body]]\nmesh = \"cube.stl\"\n"), HasSubstr("name"));
 }
 

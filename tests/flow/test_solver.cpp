@@ -3,8 +3,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <numbers>
 
+#include "flow/sgs_models.hpp"
 #include "flow/solver.hpp"
 
 using namespace fast::flow;
@@ -311,6 +313,48 @@ TEST(FlowSolver, EddyViscosityHookMatchesConstantViscosity) {
           d = std::max(d, std::abs(with_model.state().u[c](i, j, k) - plain.state().u[c](i, j, k)));
   EXPECT_LT(d, 1e-10);
   EXPECT_NE(with_model.effective_viscosity(), nullptr);
+}
+
+// ν_t once per step: after a step the solver's ν_t is the model's ν_t of the velocity the step
+// started from (a second model applied to a copy of it), bitwise; with the default (every stage)
+// it is that of the last stage's velocity, which differs.
+TEST(FlowSolver, EddyViscosityOncePerStepComesFromTheStepsInitialVelocity) {
+  SolverSettings st;
+  st.nu = 0.01;
+  Grid g({stretched_periodic(12, 0.3), stretched_periodic(10, 0.2), stretched_periodic(8, 0.1)});
+  Abc e;
+  std::map<bool, double> differs;
+  for (const bool once : {true, false}) {
+    FlowSolver s(g, BoundarySet{}, st);
+    s.set_eddy_viscosity(
+        std::make_unique<VremanModel>(VremanSettings{}),
+        once ? FlowSolver::EddyViscosityUpdate::once_per_step : FlowSolver::EddyViscosityUpdate::every_stage);
+    for (int k = 0; k < 8; ++k)
+      for (int j = 0; j < 10; ++j)
+        for (int i = 0; i < 12; ++i)
+          for (int c = 0; c < 3; ++c) {
+            const auto v = e.u(face_coord(g, 0, c, i), face_coord(g, 1, c, j), face_coord(g, 2, c, k), 0);
+            s.state().u[c](i, j, k) = v[c] * (1.0 + 0.3 * std::sin(1.0 + i + 2 * j + 3 * k));
+          }
+    s.project_initial();
+    s.step(0.02);
+    const VelocityField start = s.state().u;  // the next step starts here
+    s.step(0.02);
+    VremanModel reference(VremanSettings{});
+    Field nu_t(s.block().local, 1);
+    reference.compute(s.block(), start, nu_t);
+    double d = 0, scale = 0;
+    for (int k = 0; k < 8; ++k)
+      for (int j = 0; j < 10; ++j)
+        for (int i = 0; i < 12; ++i) {
+          d = std::max(d, std::abs((*s.eddy_viscosity())(i, j, k) - nu_t(i, j, k)));
+          scale = std::max(scale, nu_t(i, j, k));
+        }
+    EXPECT_GT(scale, 0.0);
+    differs[once] = d / scale;
+  }
+  EXPECT_EQ(differs[true], 0.0);
+  EXPECT_GT(differs[false], 1e-6);
 }
 
 // Hook (b): the forcing sees the predicted velocity; the momentum it removes, divided by dt, is
