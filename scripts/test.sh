@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Set up, build and run the whole FAST test suite: unit and validation tests (Release), then the
-# unit tests again built with AddressSanitizer + UndefinedBehaviorSanitizer. About 22–25 minutes on a
+# unit tests again built with AddressSanitizer + UndefinedBehaviorSanitizer. About 25–32 minutes on a
 # 2-core machine with a warm ccache (the limit is 30). Exits non-zero if anything fails.
 #   bash scripts/test.sh              # everything
 #   FAST_SKIP_SANITIZE=1 bash scripts/test.sh
