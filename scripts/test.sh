@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Set up, build and run the whole FAST test suite: unit and validation tests (Release), then the
-# unit tests again built with AddressSanitizer + UndefinedBehaviorSanitizer. About 25–32 minutes on a
-# 2-core machine with a warm ccache (the limit is 30). Exits non-zero if anything fails.
+# unit tests again built with AddressSanitizer + UndefinedBehaviorSanitizer. About 20 minutes on a
+# 2-core machine with a warm ccache, about 31 when the sanitizer objects must compile (the limit is
+# 30). Exits non-zero if anything fails.
 #   bash scripts/test.sh              # everything
 #   FAST_SKIP_SANITIZE=1 bash scripts/test.sh
 set -euo pipefail
