@@ -121,6 +121,7 @@ SolidMask build_solid_mask(const Grid& g, const std::vector<ImmersedBody>& bodie
           }
         }
     mask.solid_cells_per_body[b] = count;
+    if (hi[0] < 0 && !opt.require_solid_cell) continue;
     if (hi[0] < 0)
       throw InputError(ErrorContext{
           .key = fmt::format("body '{}'", body.name),

@@ -76,6 +76,9 @@ struct SolidMask {
 
 struct MaskOptions {
   int min_fluid_cells = 2;  // fluid cells required between a body and each non-periodic domain face
+  // a body must cover a cell centre (stair-step); false: a thinner body is allowed (the sharp
+  // method sees it through its velocity points, flow/sharp_forcing.hpp)
+  bool require_solid_cell = true;
 };
 
 // Classify the grid against the bodies and check their size and position (see above).

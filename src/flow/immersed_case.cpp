@@ -11,6 +11,7 @@
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "core/units.hpp"
+#include "flow/sharp_forcing.hpp"
 #include "mesh/mesh_io.hpp"
 
 namespace fast::flow {
@@ -57,6 +58,11 @@ ImmersedCase read_immersed_case(const Section& root, const std::filesystem::path
     bc.spin = vec3(b, "spin_rad_s", {0, 0, 0});
     c.bodies.push_back(std::move(bc));
   }
+
+  const Section immersed = root.section("immersed");
+  c.method = immersed.text("method", {.def = "stair_step", .choices = {"stair_step", "sharp"}}) == "sharp"
+                 ? ImmersedMethod::sharp
+                 : ImmersedMethod::stair_step;
 
   const Section les = root.section("les");
   const std::string model = les.text("model", {.def = "none", .choices = {"none", "vreman", "dynamic-vreman"}});
@@ -136,7 +142,7 @@ ImmersedSetup setup_immersed(const ImmersedCase& c, FlowSolver& solver) {
     const auto mesh = mesh::read_mesh<frame::Body>(b.mesh);
     s.bodies.push_back(place_body(b.name, mesh, b.placement, b.mesh.filename().string() + ", " + b.where));
     s.bodies.back().spin = b.spin;
-    if (c.forces.surface_check && b.spin.squaredNorm() > 0)
+    if (c.forces.surface_check && c.method == ImmersedMethod::stair_step && b.spin.squaredNorm() > 0)
       throw InputError(
           ErrorContext{.key = "forces.surface_check",
                        .value = "true",
@@ -146,11 +152,21 @@ ImmersedSetup setup_immersed(const ImmersedCase& c, FlowSolver& solver) {
               s.bodies.back().report.signed_volume, s.bodies.back().report.shells.size());
   }
   if (!s.bodies.empty()) {
-    s.mask = build_solid_mask(solver.grid(), s.bodies, c.mask);
+    const bool sharp = c.method == ImmersedMethod::sharp;
+    s.method = c.method;
+    s.mask =
+        sharp ? build_sharp_mask(solver.grid(), s.bodies, c.mask) : build_solid_mask(solver.grid(), s.bodies, c.mask);
     for (std::size_t b = 0; b < s.bodies.size(); ++b)
       log::info("body '{}': {} solid cells", s.bodies[b].name, s.mask.solid_cells_per_body[b]);
     const BoundarySet& bc = solver.boundaries();
-    if (c.forces.surface_check) {
+    if (sharp) {
+      auto hook = std::make_unique<SharpForcing>(solver.grid(), s.bodies, s.mask, &solver.block());
+      hook->set_frame(solver.grid(), bc.frame, bc.free_stream());
+      log::info("sharp interface: {} inside and {} interface velocity points on this rank", hook->inside_points(),
+                hook->interface_points());
+      s.surface_integral = c.forces.surface_check;
+      solver.set_forcing(std::move(hook));
+    } else if (c.forces.surface_check) {
       auto hook = std::make_unique<BalancedDirectForcing>(solver.grid(), bc, solver.settings().nu, s.bodies, s.mask,
                                                           &solver.block());
       hook->set_frame(solver.grid(), bc.frame, bc.free_stream());

@@ -15,6 +15,11 @@
 //   spin_rad_s = [0, 0, 0]      the surface moves at spin × (x − reference point), CFD axes, rad/s;
 //                               the shape stays (a body of revolution spinning about its axis)
 //
+//   [immersed]
+//   method = "stair_step"       "stair_step": whole cells (DirectForcing, flow/immersed_forcing.hpp);
+//                               "sharp": interpolated direct forcing at the velocity points next to
+//                               the surface (SharpForcing, flow/sharp_forcing.hpp; docs/les.md)
+//
 //   [les]
 //   model = "none"              "none" (DNS), "vreman", "dynamic-vreman"
 //   constant = 0.07             c of the fixed Vreman model, >= 0
@@ -33,7 +38,10 @@
 //   surface_check = false       true: forces_surface.csv, the forcing integral of every step split
 //                               into pressure, convective and viscous surface parts
 //                               (BalancedDirectForcing, flow/immersed_forcing.hpp; one extra
-//                               Poisson solve per stage)
+//                               Poisson solve per stage); with method = "sharp" the pressure and
+//                               viscous stress integrated over the triangles after each step
+//                               (triangle_surface_loads, flow/sharp_forcing.hpp), residual = the
+//                               forcing's force minus theirs
 //
 //   [forces.reference]          present: coefficient columns in forces.csv and summary.json
 //   area_m2                     required; S, m^2, > 0
@@ -103,8 +111,11 @@ struct ForcesCase {
   ForceReferenceCase reference;
 };
 
+enum class ImmersedMethod { stair_step, sharp };
+
 struct ImmersedCase {
   std::vector<BodyCase> bodies;
+  ImmersedMethod method = ImmersedMethod::stair_step;
   LesCase les;
   MaskOptions mask;
   ForcesCase forces;
@@ -119,6 +130,8 @@ struct ImmersedSetup {
   SolidMask mask;
   VremanModel* les = nullptr;                            // owned by the solver; null without a model
   const BalancedDirectForcing* surface_check = nullptr;  // owned by the solver; [forces] surface_check
+  ImmersedMethod method = ImmersedMethod::stair_step;
+  bool surface_integral = false;  // sharp with [forces] surface_check: triangle_surface_loads per step
 };
 
 // Read and check the meshes, build the masks (all bad-input checks happen here, before any step),

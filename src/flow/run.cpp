@@ -27,6 +27,7 @@
 #include "flow/rank_io.hpp"
 #include "flow/sgs_models.hpp"
 #include "flow/sgs_output_fields.hpp"
+#include "flow/sharp_forcing.hpp"
 #include "flow/vtk_writer.hpp"
 
 namespace fast::flow {
@@ -268,7 +269,7 @@ Outputs open_outputs(const FlowCase& c, const ImmersedSetup& imm, const FieldSta
   if (!files) return out;
   if (!imm.bodies.empty()) {
     out.forces = Table{dir / "forces.csv", forces_columns(imm.bodies, reference.has_value()), {}};
-    if (imm.surface_check) {
+    if (imm.surface_check || imm.surface_integral) {
       // t, then per body <name>_F{x,y,z}_{pressure,convective,viscous} and <name>_F{x,y,z}_residual, N
       std::vector<std::string> cols{"t"};
       for (const auto& b : imm.bodies)
@@ -334,7 +335,18 @@ void record_step(const FlowCase& c, const FlowSolver& solver, const ImmersedSetu
     out.history.rows.push_back({static_cast<double>(st.step), st.time, dt, cfl, ke, solver.max_divergence(),
                                 solver.max_speed(), lim_step.convective, lim_step.viscous, wall_s,
                                 solver.eddy_viscosity_coefficient()});
-  if (out.forces_surface && imm.surface_check->ready()) {
+  if (imm.surface_integral) {  // collective: every rank integrates its share of the triangles
+    const auto parts = triangle_surface_loads(solver.block(), solver.grid(), solver.boundaries(), imm.bodies, st.u,
+                                              st.p, solver.settings().nu);
+    std::vector<double> row{st.time};
+    for (std::size_t b = 0; b < imm.bodies.size(); ++b) {
+      const auto& m = solver.last_loads()[b].momentum;
+      const Eigen::Vector3d residual = Eigen::Vector3d(m[0], m[1], m[2]) - parts[b].force();
+      for (const Eigen::Vector3d& v : {parts[b].pressure, parts[b].convective, parts[b].viscous, residual})
+        for (int a = 0; a < 3; ++a) row.push_back(c.density * v[a]);
+    }
+    if (out.forces_surface) out.forces_surface->rows.push_back(std::move(row));
+  } else if (out.forces_surface && imm.surface_check->ready()) {
     std::vector<double> row{st.time};
     for (std::size_t b = 0; b < imm.bodies.size(); ++b) {
       const SurfaceLoad& l = imm.surface_check->breakdown()[b];

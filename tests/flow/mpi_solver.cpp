@@ -16,6 +16,7 @@
 #include "flow/case.hpp"
 #include "flow/immersed_forcing.hpp"
 #include "flow/sgs_models.hpp"
+#include "flow/sharp_forcing.hpp"
 #include "flow/solver.hpp"
 #include "mesh/primitives.hpp"
 #include "stretched_axis.hpp"
@@ -147,51 +148,67 @@ TEST(MpiSolver, RotatingFrameMatchesTheWholeGrid) {
   });
 }
 
-// Immersed bodies on blocks: a sphere that spans every rank's block, held by direct forcing with
-// each rank's share of the solid faces, in a through-flow and then in a turning frame (the
-// Coriolis term taken back on the rank's own solid faces). The fields and the reduced loads are
-// the whole grid's.
+// Immersed bodies on blocks, stair-step and sharp: a sphere that spans every rank's block, held by
+// direct forcing with each rank's share of the solid (and interface and ghost) points, in a through-flow and then in a
+// turning frame (the Coriolis term taken back on the rank's own solid faces). The fields and the reduced loads are the
+// whole grid's.
 TEST(MpiSolver, ImmersedBodySpanningRanksMatchesTheWholeGrid) {
-  for (const bool turning : {false, true}) {
-    SCOPED_TRACE(turning ? "rotating frame" : "inertial");
-    BoundarySet bc;
-    for (auto& f : bc.faces) f = {BoundaryType::inflow, {1.0, 0.0, 0.0}};
-    bc.faces[1] = {BoundaryType::outflow, {}};
-    if (turning) {
-      bc.frame.rotation = {0.0, 0.2, 0.1};
-      bc.frame.center = {1.0, 1.0, 1.0};
+  for (const bool sharp : {false, true})
+    for (const bool turning : {false, true}) {
+      SCOPED_TRACE(turning ? "rotating frame" : "inertial");
+      SCOPED_TRACE(sharp ? "sharp interface" : "stair-step");
+      BoundarySet bc;
+      for (auto& f : bc.faces) f = {BoundaryType::inflow, {1.0, 0.0, 0.0}};
+      bc.faces[1] = {BoundaryType::outflow, {}};
+      if (turning) {
+        bc.frame.rotation = {0.0, 0.2, 0.1};
+        bc.frame.center = {1.0, 1.0, 1.0};
+      }
+      const Grid g({uniform(24, 3.0, false), uniform(16, 2.0, false), uniform(16, 2.0, false)});
+      SolverSettings st;
+      st.nu = 0.02;
+      SolverSettings whole = st;
+      whole.single_rank = true;
+      FlowSolver s(g, bc, st), ref(g, bc, whole);
+      const std::vector<ImmersedBody> bodies = ball();
+      const SolidMask mask = sharp ? build_sharp_mask(g, bodies) : build_solid_mask(g, bodies);
+      for (FlowSolver* x : {&s, &ref}) {
+        if (sharp) {
+          auto forcing = std::make_unique<SharpForcing>(g, bodies, mask, &x->block());
+          forcing->set_frame(g, bc.frame, bc.free_stream());
+          x->set_forcing(std::move(forcing));
+        } else {
+          auto forcing = std::make_unique<DirectForcing>(g, bodies, mask, &x->block());
+          forcing->set_frame(g, bc.frame, bc.free_stream());
+          x->set_forcing(std::move(forcing));
+        }
+        if (turning) x->set_frame_exempt_faces({mask.n, mask.face_body});
+        set_initial(*x, [&](int c, double px, double py, double pz) { return bc.far_field({px, py, pz})[c]; });
+        impose_bodies(x->block(), g, bodies, mask, x->state().u);
+        x->apply_boundaries();  // the neighbours' halos of the imposed faces
+      }
+      for (int n = 0; n < 12; ++n) {
+        const double dt = ref.next_dt();
+        s.step(dt);
+        ref.step(dt);
+      }
+      EXPECT_LT(mismatch(s, ref), 1e-12) << s.block().reducer.ranks() << " ranks";
+      for (int c = 0; c < 3; ++c) {
+        const double f = ref.last_loads()[0].momentum[static_cast<std::size_t>(c)];
+        const double m = ref.last_loads()[0].angular_momentum[static_cast<std::size_t>(c)];
+        EXPECT_NEAR(s.last_loads()[0].momentum[static_cast<std::size_t>(c)], f, 1e-11 * (1 + std::abs(f))) << c;
+        EXPECT_NEAR(s.last_loads()[0].angular_momentum[static_cast<std::size_t>(c)], m, 1e-11 * (1 + std::abs(m))) << c;
+      }
+      EXPECT_GT(ref.last_loads()[0].momentum[0], 0.01);  // the drag is there
+      if (sharp) {  // the surface integration, each rank's share of the probes reduced
+        const auto mine = triangle_surface_loads(s.block(), g, bc, bodies, s.state().u, s.state().p, st.nu);
+        const auto all = triangle_surface_loads(ref.block(), g, bc, bodies, ref.state().u, ref.state().p, st.nu);
+        for (int c = 0; c < 3; ++c) {
+          EXPECT_NEAR(mine[0].force()[c], all[0].force()[c], 1e-11 * (1 + std::abs(all[0].force()[c]))) << c;
+          EXPECT_NEAR(mine[0].moment[c], all[0].moment[c], 1e-11 * (1 + std::abs(all[0].moment[c]))) << c;
+        }
+      }
     }
-    const Grid g({uniform(24, 3.0, false), uniform(16, 2.0, false), uniform(16, 2.0, false)});
-    SolverSettings st;
-    st.nu = 0.02;
-    SolverSettings whole = st;
-    whole.single_rank = true;
-    FlowSolver s(g, bc, st), ref(g, bc, whole);
-    const std::vector<ImmersedBody> bodies = ball();
-    const SolidMask mask = build_solid_mask(g, bodies);
-    for (FlowSolver* x : {&s, &ref}) {
-      auto forcing = std::make_unique<DirectForcing>(g, bodies, mask, &x->block());
-      forcing->set_frame(g, bc.frame, bc.free_stream());
-      x->set_forcing(std::move(forcing));
-      if (turning) x->set_frame_exempt_faces({mask.n, mask.face_body});
-      set_initial(*x, [&](int c, double px, double py, double pz) { return bc.far_field({px, py, pz})[c]; });
-      impose_bodies(x->block(), g, bodies, mask, x->state().u);
-      x->apply_boundaries();  // the neighbours' halos of the imposed faces
-    }
-    for (int n = 0; n < 12; ++n) {
-      const double dt = ref.next_dt();
-      s.step(dt);
-      ref.step(dt);
-    }
-    EXPECT_LT(mismatch(s, ref), 1e-12) << s.block().reducer.ranks() << " ranks";
-    for (int c = 0; c < 3; ++c) {
-      const double f = ref.last_loads()[0].momentum[static_cast<std::size_t>(c)];
-      const double m = ref.last_loads()[0].angular_momentum[static_cast<std::size_t>(c)];
-      EXPECT_NEAR(s.last_loads()[0].momentum[static_cast<std::size_t>(c)], f, 1e-11 * (1 + std::abs(f))) << c;
-      EXPECT_NEAR(s.last_loads()[0].angular_momentum[static_cast<std::size_t>(c)], m, 1e-11 * (1 + std::abs(m))) << c;
-    }
-    EXPECT_GT(ref.last_loads()[0].momentum[0], 0.01);  // the drag is there
-  }
 }
 
 // The case's initial condition with random noise: every rank draws the global sequence and keeps

@@ -103,6 +103,20 @@ TEST(ImmersedCase, EddyViscosityOncePerStep) {
   EXPECT_EQ(stage.vreman.update_every, 3);
 }
 
+// [immersed] method: stair-step unless "sharp" is asked for.
+TEST(ImmersedCase, ImmersedMethod) {
+  auto read = [](const std::string& toml) {
+    Config cfg = Config::from_string(toml, "case.toml");
+    const ImmersedCase c = read_immersed_case(cfg.root(), folder());
+    cfg.finish();
+    return c.method;
+  };
+  EXPECT_EQ(read(""), ImmersedMethod::stair_step);
+  EXPECT_EQ(read("[immersed]\nmethod = \"stair_step\"\n"), ImmersedMethod::stair_step);
+  EXPECT_EQ(read("[immersed]\nmethod = \"sharp\"\n"), ImmersedMethod::sharp);
+  EXPECT_THAT(error_of("[immersed]\nmethod = \"ghost\"\n"), HasSubstr("case.toml:2: immersed.method"));
+}
+
 TEST(ImmersedCase, BadInputNamesTheLine) {
   EXPECT_THAT(error_of("[[body]]\nname = \"a b\"\nmesh = \"cube.stl\"\n"), HasSubstr("case.toml:2: body"));
   EXPECT_THAT(error_of("[[body]]\nname = \"a b\"\nmesh = \"cube.stl\"\n"), HasSubstr("letters, digits and '_'"));
