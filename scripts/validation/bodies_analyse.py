@@ -243,6 +243,8 @@ DOC_HEAD = """# Validation: flow past bodies (sphere, circular cylinder)
 Issue 6, item 7 (without the channel): the immersed-body solver (`fast-flow` with `[[body]]`
 sections, stair-step bodies, direct forcing, forces from the momentum the forcing absorbs) against
 published flows past a sphere and a circular cylinder.
+The sharp-interface method (`[immersed] method = "sharp"`) against this one at 8–32 cells/D:
+[immersed-order.md](immersed-order.md).
 
 Regenerate: `scripts/validation/bodies.sh [BUILD_DIR] [OUT_DIR]` from the project root, or
 `ninja -C build bench-validation-bodies` in a build configured with `-DFAST_BUILD_BENCH=ON` (a

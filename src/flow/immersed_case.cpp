@@ -162,9 +162,10 @@ ImmersedSetup setup_immersed(const ImmersedCase& c, FlowSolver& solver) {
     if (sharp) {
       auto hook = std::make_unique<SharpForcing>(solver.grid(), s.bodies, s.mask, &solver.block());
       hook->set_frame(solver.grid(), bc.frame, bc.free_stream());
-      log::info("sharp interface: {} inside and {} interface velocity points on this rank", hook->inside_points(),
-                hook->interface_points());
+      log::info("sharp interface: {} inside ({} of them ghosts) and {} interface velocity points on this rank",
+                hook->inside_points(), hook->ghost_points(), hook->interface_points());
       s.surface_integral = c.forces.surface_check;
+      if (bc.frame.active()) solver.set_frame_exempt_faces({s.mask.n, hook->forced_points()});
       solver.set_forcing(std::move(hook));
     } else if (c.forces.surface_check) {
       auto hook = std::make_unique<BalancedDirectForcing>(solver.grid(), bc, solver.settings().nu, s.bodies, s.mask,
@@ -178,7 +179,7 @@ ImmersedSetup setup_immersed(const ImmersedCase& c, FlowSolver& solver) {
       solver.set_forcing(std::move(hook));
     }
     // a rotating frame's Coriolis term stays off the solid faces (they hold the body's velocity)
-    if (bc.frame.active()) solver.set_frame_exempt_faces({s.mask.n, s.mask.face_body});
+    if (bc.frame.active() && !sharp) solver.set_frame_exempt_faces({s.mask.n, s.mask.face_body});
   }
   if (c.les.model != LesCase::Model::none) {
     auto model = std::make_unique<VremanModel>(c.les.vreman);

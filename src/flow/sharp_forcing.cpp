@@ -163,6 +163,8 @@ SharpForcing::SharpForcing(const Grid& g, const std::vector<ImmersedBody>& bodie
   for (int d = 0; d < 3; ++d) {
     const Lattice X = lattice_of(g, d);
     const auto& in = mask.face_body[static_cast<std::size_t>(d)];
+    auto& forced = forced_[static_cast<std::size_t>(d)];
+    forced = in;
     for (std::size_t f = 0; f < in.size(); ++f)
       if (in[f]) ++seen[in[f] - 1u];
     Crossings crossings;
@@ -207,8 +209,14 @@ SharpForcing::SharpForcing(const Grid& g, const std::vector<ImmersedBody>& bodie
 
     // the targets of this block's interface points, in a fixed order
     std::vector<std::size_t> order;
-    for (const auto& [f, w] : walls)
+    for (const auto& [f, w] : walls) {
+      int nearest = -1;
+      double dmin = std::numeric_limits<double>::infinity();
+      for (const Wall& wl : w)
+        if (wl.delta >= 0 && wl.delta < dmin) dmin = wl.delta, nearest = wl.body;
+      forced[f] = static_cast<std::uint8_t>(nearest + 1);
       if (mine(unflat(g, f))) order.push_back(f);
+    }
     std::sort(order.begin(), order.end());
     const int a = (d + 1) % 3, c = (d + 2) % 3;
     for (const std::size_t f : order) {
@@ -344,15 +352,37 @@ SharpForcing::SharpForcing(const Grid& g, const std::vector<ImmersedBody>& bodie
   }
   for (std::size_t b = 0; b < bodies.size(); ++b)
     if (seen[b] == 0)
-      throw InputError(ErrorContext{
-          .key = fmt::format("body '{}'", bodies[b].name),
-          .detail = "no velocity point lies inside it or next to its surface: it is smaller than the grid "
-                    "resolves there (refine the grid or check the scale)"});
+      throw InputError(
+          ErrorContext{.key = fmt::format("body '{}'", bodies[b].name),
+                       .detail = "no velocity point lies inside it or next to its surface: it is smaller than the grid "
+                                 "resolves there (refine the grid or check the scale)"});
   targets_.resize(points_.size());
   ghost_targets_.resize(ghosts_.size());
 }
 
+void SharpForcing::set_frame(const Grid& g, const RotatingFrame& frame, const Vec3d& v_inf) {
+  inner_.set_frame(g, frame, v_inf);
+  const std::size_t bodies = inner_.bodies().size();
+  frame_force_.assign(bodies, Eigen::Vector3d::Zero());
+  frame_moment_.assign(bodies, Eigen::Vector3d::Zero());
+  if (!frame.active()) return;
+  for (const auto* list : {&points_, &ghosts_})
+    for (const Point& p : *list) {
+      Eigen::Vector3d push = Eigen::Vector3d::Zero();
+      push[p.d] = -frame_potential_gradient(g, frame, v_inf, p.d, p.i + block_.offset[0], p.j + block_.offset[1],
+                                            p.k + block_.offset[2]) *
+                  p.volume;
+      frame_force_[static_cast<std::size_t>(p.body)] += push;
+      frame_moment_[static_cast<std::size_t>(p.body)] += p.arm.cross(push);
+    }
+}
+
 void SharpForcing::apply(const Grid& g, const ForcingStage& st, VelocityField& u, std::vector<BodyLoad>& loads) {
+  for (std::size_t b = 0; b < frame_force_.size(); ++b)
+    for (int c = 0; c < 3; ++c) {
+      loads[b].momentum[static_cast<std::size_t>(c)] += st.dt_stage * frame_force_[b][c];
+      loads[b].angular_momentum[static_cast<std::size_t>(c)] += st.dt_stage * frame_moment_[b][c];
+    }
   auto targets = [&](const std::vector<Point>& points, std::vector<double>& out) {
     for (std::size_t q = 0; q < points.size(); ++q) {
       const Point& p = points[q];
@@ -468,9 +498,10 @@ std::vector<SurfaceLoad> triangle_surface_loads(const Block& block, const Grid& 
       out[b].area += area;
       const Eigen::Vector3d n = cr.normalized(), xc = (a + b1 + c) / 3.0;
       const Idx cell = cell_of(g, xc);
-      double h = 0;
-      for (int m = 0; m < 3; ++m) h = std::max(h, g.axes[m].width(cell[static_cast<std::size_t>(m)]));
-      const double ell = h;
+      // the cell's width along the normal (a quasi-2-D grid's wide span cell does not count)
+      double ell2 = 0;
+      for (int m = 0; m < 3; ++m) ell2 += std::pow(n[m] * g.axes[m].width(cell[static_cast<std::size_t>(m)]), 2);
+      const double ell = std::sqrt(ell2);
       const Eigen::Vector3d uw = body.spin.cross(xc - body.reference_point);
       auto tangential = [&](const Eigen::Vector3d& v) { return Eigen::Vector3d(v - v.dot(n) * n); };
       const Eigen::Vector3d arm = xc - body.reference_point;

@@ -34,8 +34,9 @@
 // sought); its shape is fixed (spin moves the surface tangentially only), so no point changes class.
 //
 // Surface integration (the independent cross-check, triangle_surface_loads): on every triangle
-// (centroid x_c, outward unit normal n, area A), two probes at x_c + ℓ n and x_c + 2ℓ n, ℓ = h
-// (h the largest width of the cell holding x_c), trilinearly interpolated from the cell-centred p
+// (centroid x_c, outward unit normal n, area A), two probes at x_c + ℓ n and x_c + 2ℓ n,
+// ℓ = |(n_x w_x, n_y w_y, n_z w_z)| with w the widths of the cell holding x_c
+// (the cell's width along n), trilinearly interpolated from the cell-centred p
 // and the staggered u; the wall pressure by linear extrapolation, p_w = 2 p_1 − p_2, and the wall
 // shear of a profile quadratic in the wall distance through u_w, u_1, u_2:
 //   ∂u/∂n = (4 (u_1 − u_w) − (u_2 − u_w)) / (2 ℓ),   F = Σ_t (−p_w n + ν (∂u/∂n)_tangential) A.
@@ -54,6 +55,7 @@
 #include "flow/hooks.hpp"
 #include "flow/immersed_bodies.hpp"
 #include "flow/immersed_forcing.hpp"
+#include "flow/rotating_frame.hpp"
 
 namespace fast::flow {
 
@@ -73,8 +75,13 @@ class SharpForcing : public ForcingHook {
   std::vector<std::string> bodies() const override { return inner_.bodies(); }
   // u_star's ghosts must be valid (the solver applies the boundaries before the forcing).
   void apply(const Grid& grid, const ForcingStage& stage, VelocityField& u_star, std::vector<BodyLoad>& loads) override;
-  // DirectForcing::set_frame for the inside points.
-  void set_frame(const Grid& grid, const RotatingFrame& frame, const Vec3d& v_inf) { inner_.set_frame(grid, frame, v_inf); }
+  // DirectForcing::set_frame, over every forced point (inside, interface, ghost): in a rotating
+  // frame the loads get each stage's dt_stage × (−Σ (grad ψ) V) of those points.
+  void set_frame(const Grid& grid, const RotatingFrame& frame, const Vec3d& v_inf);
+  // The whole grid's forced points (inside, ghost and interface; body + 1, else 0) per component,
+  // for FlowSolver::set_frame_exempt_faces: the Coriolis term stays off them, so that the forcing
+  // integral does not count the fictitious force on their fluid as a load on the body.
+  const std::array<std::vector<std::uint8_t>, 3>& forced_points() const { return forced_; }
   std::size_t inside_points() const { return inner_.solid_faces(); }
   std::size_t interface_points() const { return points_.size(); }
   std::size_t ghost_points() const { return ghosts_.size(); }
@@ -102,6 +109,8 @@ class SharpForcing : public ForcingHook {
   Block block_;
   std::vector<Point> points_, ghosts_;
   std::vector<double> targets_, ghost_targets_;
+  std::array<std::vector<std::uint8_t>, 3> forced_;
+  std::vector<Eigen::Vector3d> frame_force_, frame_moment_;  // of the interface and ghost points
 };
 
 // The loads of the fluid on each body by surface integration over its triangles (above), from u

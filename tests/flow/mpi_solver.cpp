@@ -176,13 +176,14 @@ TEST(MpiSolver, ImmersedBodySpanningRanksMatchesTheWholeGrid) {
         if (sharp) {
           auto forcing = std::make_unique<SharpForcing>(g, bodies, mask, &x->block());
           forcing->set_frame(g, bc.frame, bc.free_stream());
+          if (turning) x->set_frame_exempt_faces({mask.n, forcing->forced_points()});
           x->set_forcing(std::move(forcing));
         } else {
           auto forcing = std::make_unique<DirectForcing>(g, bodies, mask, &x->block());
           forcing->set_frame(g, bc.frame, bc.free_stream());
           x->set_forcing(std::move(forcing));
+          if (turning) x->set_frame_exempt_faces({mask.n, mask.face_body});
         }
-        if (turning) x->set_frame_exempt_faces({mask.n, mask.face_body});
         set_initial(*x, [&](int c, double px, double py, double pz) { return bc.far_field({px, py, pz})[c]; });
         impose_bodies(x->block(), g, bodies, mask, x->state().u);
         x->apply_boundaries();  // the neighbours' halos of the imposed faces

@@ -128,7 +128,8 @@ TEST(SharpForcing, InterfaceTargetsReproduceALinearFieldThatVanishesOnATiltedPla
 TEST(SharpForcing, SeesAPlateThinnerThanTheSpacingFromBothSides) {
   // a plate 0.03 m thick (x from 0.46 to 0.49, spacing 0.1): no velocity point inside it
   const Grid g({uniform(10, 0, 1), uniform(10, 0, 1), uniform(10, 0, 1)});
-  const std::vector<ImmersedBody> bodies{body_from("plate", mesh::box<frame::Body>({0.46, 0.22, 0.22}, {0.49, 0.78, 0.78}),
+  const std::vector<ImmersedBody> bodies{body_from("plate",
+                                                   mesh::box<frame::Body>({0.46, 0.22, 0.22}, {0.49, 0.78, 0.78}),
                                                    Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero())};
   EXPECT_THROW(build_solid_mask(g, bodies), InputError);  // the stair-step method cannot see it
   const SolidMask mask = build_sharp_mask(g, bodies);
@@ -159,11 +160,10 @@ TEST(SharpForcing, AGapNarrowerThanTwoSpacingsTakesBothWalls) {
   // two blocks 0.13 m apart along x with one x-line of points (x = 0.45) between them; the right
   // block spins about z, so its wall velocity is spin × (x_w − ref)
   const Grid g({uniform(10, 0, 1), uniform(10, 0, 1), uniform(10, 0, 1)});
-  std::vector<ImmersedBody> bodies{
-      body_from("a", mesh::box<frame::Body>({0.22, 0.22, 0.22}, {0.41, 0.78, 0.78}), Eigen::Matrix3d::Identity(),
-                Eigen::Vector3d::Zero()),
-      body_from("b", mesh::box<frame::Body>({0.54, 0.22, 0.22}, {0.73, 0.78, 0.78}), Eigen::Matrix3d::Identity(),
-                Eigen::Vector3d::Zero(), {0.7, 0.5, 0.5})};
+  std::vector<ImmersedBody> bodies{body_from("a", mesh::box<frame::Body>({0.22, 0.22, 0.22}, {0.41, 0.78, 0.78}),
+                                             Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()),
+                                   body_from("b", mesh::box<frame::Body>({0.54, 0.22, 0.22}, {0.73, 0.78, 0.78}),
+                                             Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), {0.7, 0.5, 0.5})};
   bodies[1].spin = {0, 0, 2.0};
   const SolidMask mask = build_sharp_mask(g, bodies);
   SharpForcing forcing(g, bodies, mask);
@@ -237,7 +237,8 @@ TEST(SharpForcing, TriangleSurfaceIntegrationIsExactForALinearPressureAndSecondO
 TEST(SharpForcing, ABodyNoVelocityPointSeesIsRejected) {
   const Grid g({uniform(10, 0, 1), uniform(10, 0, 1), uniform(10, 0, 1)});
   // 0.02 m cube between all lattice lines
-  const std::vector<ImmersedBody> bodies{body_from("speck", mesh::box<frame::Body>({0.41, 0.41, 0.41}, {0.43, 0.43, 0.43}),
+  const std::vector<ImmersedBody> bodies{body_from("speck",
+                                                   mesh::box<frame::Body>({0.41, 0.41, 0.41}, {0.43, 0.43, 0.43}),
                                                    Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero())};
   const SolidMask mask = build_sharp_mask(g, bodies);
   try {
@@ -264,11 +265,10 @@ double poiseuille_error(int n, bool sharp) {
   st.body_force = {G, 0, 0};
   st.dt = 0.2 / (nu * n * n);
   FlowSolver s(g, bc, st);
-  const std::vector<ImmersedBody> bodies{
-      body_from("low", mesh::box<frame::Body>({0, 0, 0}, {lx, a, lz}), Eigen::Matrix3d::Identity(),
-                Eigen::Vector3d::Zero()),
-      body_from("high", mesh::box<frame::Body>({0, b, 0}, {lx, 1, lz}), Eigen::Matrix3d::Identity(),
-                Eigen::Vector3d::Zero())};
+  const std::vector<ImmersedBody> bodies{body_from("low", mesh::box<frame::Body>({0, 0, 0}, {lx, a, lz}),
+                                                   Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()),
+                                         body_from("high", mesh::box<frame::Body>({0, b, 0}, {lx, 1, lz}),
+                                                   Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero())};
   MaskOptions options;
   options.min_fluid_cells = 0;
   const SolidMask mask = sharp ? build_sharp_mask(g, bodies, options) : build_solid_mask(g, bodies, options);

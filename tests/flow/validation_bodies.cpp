@@ -131,6 +131,41 @@ TEST(BodiesValidation, SphereRe100Drag) {
   fs::remove_all(out);
 }
 
+// The same sphere with the sharp-interface method ([immersed] method = "sharp") at 12 cells per
+// diameter: issue 16 asks for C_d within 3 % of Johnson & Patel's 1.087 there (the stair-step method
+// needs 20 cells/D for that, docs/validation/immersed-order.md). The surface integral of pressure
+// and viscous stress over the triangles (forces_surface.csv) is the second, independent estimate:
+// it converges more slowly (its viscous part under-resolves the boundary layer at this grid) and is
+// checked within 10 %.
+TEST(BodiesValidation, SphereRe100DragSharpInterface) {
+  const fs::path out = fs::temp_directory_path() / "fast_validation_sphere_re100_sharp";
+  const std::string h = std::to_string(1.0 / 12);
+  auto args = small_sphere_domain(h, "20.0");
+  args.push_back("immersed.method=sharp");
+  args.push_back("forces.surface_check=true");
+  run_example("sphere-re100", out, args);
+  const auto [t, fx] = force_history(out, "sphere_Fx");
+  const double q_area = 0.5 * 1.0 * 1.0 * std::numbers::pi / 4;
+  const double cd = fast::stats::series_statistics(t, fx, 15.0).mean / q_area;
+  const auto surface = fast::read_csv(out / "forces_surface.csv");
+  std::vector<double> ts, fs_x;
+  for (const auto& r : surface.rows) {
+    ts.push_back(r[surface.column("t")]);
+    fs_x.push_back(r[surface.column("sphere_Fx_pressure")] + r[surface.column("sphere_Fx_viscous")]);
+  }
+  const double cd_surface = fast::stats::series_statistics(ts, fs_x, 15.0).mean / q_area;
+  const double lr = recirculation_length(out / "probes/wake_centreline.csv", 15.0);
+  const std::string grid = "sharp interface, 12 cells/D, domain 14 x 8 x 8 D, t = 20 D/U";
+  record("sphere-re100-sharp", "C_d", cd, 1.087, 0.03 * 1.087, "Johnson & Patel, JFM 378 (1999)", grid);
+  record("sphere-re100-sharp", "C_d (surface integral)", cd_surface, 1.087, 0.10 * 1.087,
+         "Johnson & Patel, JFM 378 (1999)", grid);
+  record("sphere-re100-sharp", "L_r/D", lr, 0.88, 0.2, "Johnson & Patel, JFM 378 (1999)", grid);
+  EXPECT_NEAR(cd, 1.087, 0.03 * 1.087);
+  EXPECT_NEAR(cd_surface, 1.087, 0.10 * 1.087);
+  EXPECT_NEAR(lr, 0.88, 0.2);
+  fs::remove_all(out);
+}
+
 // Cylinder at Re 100, quasi-2-D (one spanwise cell), 12.5 cells per diameter, the example's domain
 // (blockage 2 %). Shedding grows from the seeded noise and is periodic after t ~ 60 D/U; statistics
 // over t = 70..110 (about 6 periods). Measured: C_d = 1.364 (+1.8 %), St = 0.169 (+2.6 %). Checked:
