@@ -116,6 +116,26 @@ def main():
         ba.svg_plot(os.path.join(docs, "immersed-order", f"{name}-error.svg"), plots[name],
                     "log10 cells per diameter", "log10 |C_d error|", f"{name}: error against the reference",
                     points=True)
+    lines += [
+        "## What the runs of 2026-12-18 show",
+        "",
+        "* Sphere: the sharp method is within 0.6 % of Johnson & Patel from 12 cells/D on (stair-step:",
+        "  3.3 % at 12, 0.6–0.8 % at 24–32); from 12 cells/D its C_d moves by less than 0.4 %, below the",
+        "  other errors of the case (domain blockage 0.55 %, averaging), so no order can be read off it;",
+        "  the stair-step sequence is monotone to 24 and turns at 32. Issue 16's \"sharp at 16 as",
+        "  accurate as stair-step at 32\" holds (0.02 % against 0.79 %).",
+        "* Cylinder: the sharp method's C_d is 3–5 % below the 2-D DNS values and not monotone; the",
+        "  stair-step one converges to 1.32 (1.7 % low at 32). The Strouhal number agrees (0.164–0.166",
+        "  from 16 cells/D). A steady check at Re 40 (16 cells/D, same grid): sharp 1.526, stair-step",
+        "  1.515 against 1.52 (Dennis & Chang 1970): the shortfall belongs to the shedding case and is",
+        "  not understood yet.",
+        "* Observed order ≥ 1.5 for the sharp method is shown where the reference is exact: plane",
+        "  Poiseuille flow between off-grid walls (2.5, `flow_test_sharp_forcing`) and the Stokes",
+        "  torque of a spinning sphere (2.1 from 8 to 12 cells/D, docs/validation/rates.md).",
+        "* The surface integral (C_d surface) converges more slowly than the forcing integral and from",
+        "  below: its viscous part needs the boundary layer resolved at the probes.",
+        "",
+    ]
     with open(os.path.join(docs, "immersed-order.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
 

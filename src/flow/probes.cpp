@@ -59,8 +59,8 @@ double interpolate(const Grid& g, const Field& f, std::array<bool, 3> staggered,
   return combine(f, i0, w);
 }
 
-// The value at x from this block's part of f, when the block owns the stencil (see
-// sample_point_share()), else -0.0.
+}  // namespace
+
 double interpolate_share(const Grid& g, const Block& b, const Field& f, std::array<bool, 3> staggered,
                          const std::array<double, 3>& x) {
   int i0[3];
@@ -73,8 +73,6 @@ double interpolate_share(const Grid& g, const Block& b, const Field& f, std::arr
   }
   return combine(f, i0, w);
 }
-
-}  // namespace
 
 Sample sample_point(const FlowSolver& s, const std::array<double, 3>& x) {
   Sample out;

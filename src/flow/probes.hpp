@@ -24,6 +24,12 @@ Sample sample_point(const FlowSolver& solver, const std::array<double, 3>& x);
 // it, with the arithmetic of sample_point() on the whole grid. One rank: sample_point().
 std::array<double, 4> sample_point_share(const FlowSolver& solver, const std::array<double, 3>& x);
 
+// The trilinear interpolation at x of this block's part of f (index i along d at the face i + 1
+// when staggered[d], else at the cell centre; one ghost layer valid) when the block owns the
+// stencil's low corner as above, else -0.0: summed over the ranks, the value.
+double interpolate_share(const Grid& grid, const Block& block, const Field& f, std::array<bool, 3> staggered,
+                         const std::array<double, 3>& x);
+
 // Cell-centred vorticity (1/s) at interior cell (i, j, k) of the solver's block (local indices, ghosts
 // valid): the mean of the edge values around the centre.
 std::array<double, 3> cell_vorticity(const FlowSolver& solver, int i, int j, int k);

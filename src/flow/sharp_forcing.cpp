@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "core/error.hpp"
+#include "flow/probes.hpp"
 #include "mesh/inside_outside.hpp"
 
 namespace fast::flow {
@@ -422,39 +423,6 @@ void SharpForcing::apply(const Grid& g, const ForcingStage& st, VelocityField& u
 
 namespace {
 
-// Trilinear interpolation at x of a field of this block: cell centres (d = -1) or the points of
-// velocity component d. The cell holding x must be the block's (the stencil then lies within one
-// ghost layer).
-double interpolate(const Field& f, const Block& b, const Grid& g, int d, const Eigen::Vector3d& x) {
-  int i0[3];
-  double t[3];
-  for (int m = 0; m < 3; ++m) {
-    // coordinate of global index i (-1..n) along m
-    auto coord = [&](int i) {
-      return m == d ? g.axes[m].faces[static_cast<std::size_t>(i + 1)] : g.metrics[m].xc()[i];
-    };
-    const int n = g.n(m);
-    int lo = -1, hi = m == d ? n - 1 : n;
-    // largest i with coord(i) <= x (bisection over -1..hi)
-    while (hi - lo > 1) {
-      const int mid = (lo + hi) / 2;
-      (coord(mid) <= x[m] ? lo : hi) = mid;
-    }
-    const int top = m == d ? n - 2 : n - 1;
-    const int i = std::clamp(lo, -1, top);
-    const double c0 = coord(i), c1 = coord(i + 1);
-    i0[m] = i - b.offset[static_cast<std::size_t>(m)];
-    t[m] = std::clamp((x[m] - c0) / (c1 - c0), 0.0, 1.0);
-  }
-  double v = 0;
-  for (int c = 0; c < 8; ++c) {
-    const int di = c & 1, dj = (c >> 1) & 1, dk = (c >> 2) & 1;
-    const double w = (di ? t[0] : 1 - t[0]) * (dj ? t[1] : 1 - t[1]) * (dk ? t[2] : 1 - t[2]);
-    if (w != 0) v += w * f(i0[0] + di, i0[1] + dj, i0[2] + dk);
-  }
-  return v;
-}
-
 // The global cell holding x along each axis (clamped to the domain).
 Idx cell_of(const Grid& g, const Eigen::Vector3d& x) {
   Idx c{};
@@ -473,13 +441,6 @@ std::vector<SurfaceLoad> triangle_surface_loads(const Block& block, const Grid& 
                                                 const Field& p, double nu) {
   Field pg = p;
   fill_scalar_ghosts(block, bc, pg);
-  auto owned = [&](const Idx& c) {
-    for (int m = 0; m < 3; ++m) {
-      const int o = c[static_cast<std::size_t>(m)] - block.offset[static_cast<std::size_t>(m)];
-      if (o < 0 || o >= block.local[static_cast<std::size_t>(m)]) return false;
-    }
-    return true;
-  };
   // per body: pressure, viscous, moment (3 each)
   std::vector<double> sums(9 * bodies.size(), 0.0);
   std::vector<SurfaceLoad> out(bodies.size());
@@ -506,15 +467,22 @@ std::vector<SurfaceLoad> triangle_surface_loads(const Block& block, const Grid& 
       auto tangential = [&](const Eigen::Vector3d& v) { return Eigen::Vector3d(v - v.dot(n) * n); };
       const Eigen::Vector3d arm = xc - body.reference_point;
       for (int k = 1; k <= 2; ++k) {
-        const Eigen::Vector3d x = xc + k * ell * n;
-        if (!owned(cell_of(g, x))) continue;
-        const double pk = interpolate(pg, block, g, -1, x);
+        // this rank's shares of the probe's values (-0.0 where another rank owns a stencil)
+        const Eigen::Vector3d xk = xc + k * ell * n;
+        const std::array<double, 3> x{xk.x(), xk.y(), xk.z()};
+        const double pk = interpolate_share(g, block, pg, {false, false, false}, x);
         Eigen::Vector3d uk;
-        for (int d = 0; d < 3; ++d) uk[d] = interpolate(u[d], block, g, d, x);
+        for (int d = 0; d < 3; ++d) {
+          std::array<bool, 3> staggered{false, false, false};
+          staggered[static_cast<std::size_t>(d)] = true;
+          uk[d] = interpolate_share(g, block, u[d], staggered, x);
+        }
         // p_w = 2 p_1 − p_2; ∂u/∂n = (4 u_1 − u_2 − 3 u_w) / (2 ℓ)
         const Eigen::Vector3d dpk = (k == 1 ? -2.0 : 1.0) * pk * n * area;
         const Eigen::Vector3d dvk =
-            nu * area / (2 * ell) * tangential(k == 1 ? Eigen::Vector3d(4.0 * uk - 3.0 * uw) : Eigen::Vector3d(-uk));
+            nu * area / (2 * ell) *
+            tangential(k == 1 ? Eigen::Vector3d(4.0 * uk - (block.reducer.rank() == 0 ? 3.0 : 0.0) * uw)
+                              : Eigen::Vector3d(-uk));
         fp += dpk;
         fv += dvk;
         mo += arm.cross(dpk + dvk);

@@ -22,6 +22,7 @@
 
 #include "core/validation_record.hpp"
 #include "flow/immersed_forcing.hpp"
+#include "flow/sharp_forcing.hpp"
 #include "flow/solver.hpp"
 #include "mesh/primitives.hpp"
 
@@ -45,7 +46,7 @@ struct Loads {
 // (turning = true) or as the body's surface velocity. v_inf along +x (0: fluid at rest, every face
 // Dirichlet). Loads averaged over the last quarter of [0, t_end].
 Loads spinning_sphere(bool turning, double a, const Eigen::Vector3d& omega, double v_inf, double nu, int cells_per_d,
-                      std::array<double, 6> box, double t_end) {
+                      std::array<double, 6> box, double t_end, bool sharp = false) {
   const auto t0 = std::chrono::steady_clock::now();
   BoundarySet bc;
   for (auto& f : bc.faces) f = {BoundaryType::inflow, {v_inf, 0, 0}};
@@ -61,11 +62,18 @@ Loads spinning_sphere(bool turning, double a, const Eigen::Vector3d& omega, doub
   std::vector<ImmersedBody> bodies{
       place_body("sphere", mesh::uv_sphere<frame::Body>(Eigen::Vector3d::Zero(), a, 32, 64), BodyPlacement{})};
   if (!turning) bodies[0].spin = omega;
-  const SolidMask mask = build_solid_mask(s.grid(), bodies);
-  auto forcing = std::make_unique<DirectForcing>(s.grid(), bodies, mask);
-  forcing->set_frame(s.grid(), bc.frame, bc.free_stream());
-  s.set_forcing(std::move(forcing));
-  if (turning) s.set_frame_exempt_faces({mask.n, mask.face_body});
+  const SolidMask mask = sharp ? build_sharp_mask(s.grid(), bodies) : build_solid_mask(s.grid(), bodies);
+  if (sharp) {
+    auto forcing = std::make_unique<SharpForcing>(s.grid(), bodies, mask);
+    forcing->set_frame(s.grid(), bc.frame, bc.free_stream());
+    if (turning) s.set_frame_exempt_faces({mask.n, forcing->forced_points()});
+    s.set_forcing(std::move(forcing));
+  } else {
+    auto forcing = std::make_unique<DirectForcing>(s.grid(), bodies, mask);
+    forcing->set_frame(s.grid(), bc.frame, bc.free_stream());
+    s.set_forcing(std::move(forcing));
+    if (turning) s.set_frame_exempt_faces({mask.n, mask.face_body});
+  }
   // the fluid at rest in the inertial frame (plus the free stream), seen from the frame used
   const Grid& g = s.grid();
   for (int d = 0; d < 3; ++d)
@@ -153,6 +161,34 @@ TEST(RotatingFrameValidation, StokesTorqueOfASpinningSphere) {
     EXPECT_NEAR(rot.moment.z() / confined, 1.0, 0.12);
     for (int c = 0; c < 3; ++c) EXPECT_LT(std::abs(rot.force[c]), 1e-3 * std::abs(stokes) / a) << c;
   }
+}
+
+// The same Stokes problem with the sharp-interface method (flow/sharp_forcing.hpp): issue 17 asks
+// for the torque within 3 % of Stokes' (confinement included). The turning frame at 8 and 12
+// cells/D (the stair-step sphere is 5 % off at 8 and does not converge regularly): the torque at 12
+// within 3 %, the observed order of its error ≥ 1.5, and the inertial run (surface velocity Ω × r)
+// equal to the rotating-frame one at 8 cells/D within 2 %.
+TEST(RotatingFrameValidation, StokesTorqueOfASpinningSphereSharpInterface) {
+  const double a = 0.5, nu = 1.0, om = 0.2, half = 2.0;
+  const Eigen::Vector3d omega(0, 0, om);
+  const double stokes = -8 * pi * nu * a * a * a * om;
+  const double r3 = std::pow(a / half, 3), r3_far = std::pow(a / (std::sqrt(3.0) * half), 3);
+  const double confined = 0.5 * (stokes / (1 - r3_far) + stokes / (1 - r3));
+  const std::array<double, 6> box{-half, half, -half, half, -half, half};
+  const Loads coarse = spinning_sphere(true, a, omega, 0.0, nu, 8, box, 4.0, true);
+  const Loads inertial = spinning_sphere(false, a, omega, 0.0, nu, 8, box, 4.0, true);
+  const Loads fine = spinning_sphere(true, a, omega, 0.0, nu, 12, box, 4.0, true);
+  const double e8 = coarse.moment.z() / confined - 1, e12 = fine.moment.z() / confined - 1;
+  const double order = std::log(std::abs(e8 / e12)) / std::log(1.5);
+  std::printf("sharp: T / T_confined - 1 = %.4f (8 cells/D), %.4f (12), order %.2f; inertial / rotating %.6f\n", e8,
+              e12, order, inertial.moment.z() / coarse.moment.z());
+  record("stokes-sphere-sharp", "T / T_Stokes,confined (rotating frame)", 1 + e12, 1.0, 0.03,
+         "Lamb (1932) § 334, shell correction", "12 cells/D, box 8 a, sharp interface");
+  record("stokes-sphere-sharp", "T_rotating / T_inertial", coarse.moment.z() / inertial.moment.z(), 1.0, 0.02,
+         "the same problem in the inertial frame", "8 cells/D, sharp interface");
+  EXPECT_NEAR(e12, 0.0, 0.03);
+  EXPECT_GE(order, 1.5) << "errors " << e8 << ", " << e12;
+  EXPECT_NEAR(coarse.moment.z() / inertial.moment.z(), 1.0, 0.02);
 }
 
 // The torque about the stream differs between the frames by 5 % at 8 cells/D and 2.5 % at 12 in a
