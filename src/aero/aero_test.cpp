@@ -45,6 +45,7 @@ nlohmann::json settings_to_json(const TestSpec& s) {
   j["flow"] = {{"flow_lengths", s.flow.flow_lengths},
                {"cfl", s.flow.cfl},
                {"sgs_model", s.flow.sgs_model},
+               {"immersed_method", s.flow.immersed_method},
                {"output_interval_lengths", s.flow.output_interval_lengths}};
   j["averaging"] = {{"mser_batch", s.averaging.mser_batch}, {"batches", s.averaging.batches}};
   if (s.averaging.start_time_s) j["averaging"]["start_time_s"] = *s.averaging.start_time_s;
@@ -77,6 +78,7 @@ StoredSettings settings_from_json(const std::string& text) {
   s.flow.flow_lengths = f.at("flow_lengths");
   s.flow.cfl = f.at("cfl");
   s.flow.sgs_model = f.at("sgs_model");
+  s.flow.immersed_method = f.value("immersed_method", "stair_step");  // tests created before it existed
   s.flow.output_interval_lengths = f.at("output_interval_lengths");
   s.flow.far_field_sides = j.contains("rates");  // a test with rate runs: every run the same faces
   const auto& a = j.at("averaging");

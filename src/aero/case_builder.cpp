@@ -140,6 +140,7 @@ FlowCase make_flow_case(const TestGeometry& g, const std::vector<std::string>& p
   fc.end_time_s = s.flow_lengths * flow_time;
   fc.cfl = s.cfl;
   fc.sgs_model = s.sgs_model;
+  fc.immersed_method = s.immersed_method;
   fc.output_interval_s = s.output_interval_lengths * flow_time;
   for (const auto& n : part_names) fc.bodies.emplace_back(n, "bodies/" + n + ".stl");
   fc.moment_reference_m = g.cg();

@@ -87,8 +87,9 @@ int clustered_cell_count(const AxisPlan& a);
 struct FlowRunSettings {
   double flow_lengths = 20;  // run end time = flow_lengths · D / V
   double cfl = 0.5;
-  std::string sgs_model = "vreman";    // vreman | dynamic-vreman | none
-  double output_interval_lengths = 0;  // field output every · D / V (0: only at the end)
+  std::string sgs_model = "vreman";            // vreman | dynamic-vreman | none
+  std::string immersed_method = "stair_step";  // stair_step | sharp (the flow case's [immersed] method)
+  double output_interval_lengths = 0;          // field output every · D / V (0: only at the end)
   // The faces the free stream runs along: the far field (inflow faces) instead of free slip. Set
   // for every run of a test with rate runs: a turning frame's far field V∞ − Ω × r crosses those
   // faces, and the static runs the rate derivatives are taken against need the same boundaries.
@@ -124,6 +125,7 @@ struct FlowCase {
   double end_time_s = 0;
   double cfl = 0.5;
   std::string sgs_model;
+  std::string immersed_method = "stair_step";  // FlowRunSettings::immersed_method
   double output_interval_s = 0;
   std::vector<std::pair<std::string, std::string>> bodies;  // name, mesh file relative to the case
   Vec3<frame::Cfd> moment_reference_m;                      // the cg

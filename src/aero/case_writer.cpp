@@ -87,6 +87,8 @@ std::string case_toml(const FlowCase& c) {
     s += fmt::format("rotation_rad_s = {}\n", vec(c.frame->rotation_rad_s));
     s += fmt::format("center_m = {}\n\n", vec(c.frame->center_m));
   }
+  s += "[immersed]\n";
+  s += fmt::format("method = \"{}\"\n\n", c.immersed_method);
   s += "[les]\n";
   s += fmt::format("model = \"{}\"\n", c.sgs_model);
   return s;

@@ -49,6 +49,10 @@ TEST(CaseWriter, CaseTomlReadsBack) {
   EXPECT_DOUBLE_EQ(ref[0], 3.6);
   EXPECT_DOUBLE_EQ(ref[2], -0.02);
   EXPECT_EQ(root.section("les").text("model"), "vreman");
+  EXPECT_EQ(root.section("immersed").text("method"), "stair_step");
+  c.immersed_method = "sharp";
+  Config sharp = Config::from_string(case_toml(c), "case.toml");
+  EXPECT_EQ(sharp.root().section("immersed").text("method"), "sharp");
 }
 
 // A free stream along +x (a run at the test's reference angles): free-slip side walls.

@@ -142,6 +142,7 @@ TEST(AeroCli, BadInputExitsTwoWithOneLineAndWritesNothing) {
   EXPECT_FALSE(fs::exists(dir / "aero" / "wide"));
   expect_input_error(dir, "--db fast.db aero test create x --manikin box.toml --alpha 90:80:10", "alpha");
   expect_input_error(dir, "--db fast.db aero test create x --manikin box.toml --grid huge", "huge");
+  expect_input_error(dir, "--db fast.db aero test create x --manikin box.toml --immersed ghost", "--immersed");
   // rate runs: bad syntax, a rate alpha that is not a static run (one line naming the option)
   expect_input_error(dir, "--db fast.db aero test create x --manikin box.toml --alpha 90 --rates q:0.05", "--rates");
   expect_input_error(dir, "--db fast.db aero test create x --manikin box.toml --alpha 90 --rates \"q=0.05;s=0.1\"",
@@ -158,6 +159,21 @@ TEST(AeroCli, BadInputExitsTwoWithOneLineAndWritesNothing) {
   const Result r = run(dir, "--db fast.db aero test list");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out.find("wide"), std::string::npos) << r.out;
+}
+
+// --immersed reaches every run's case (the flow case's [immersed] method) and the stored settings.
+TEST(AeroCli, ImmersedMethodReachesTheRunCases) {
+  const fs::path dir = aero_test::scratch("cli-immersed");
+  write_box_configuration(dir);
+  const Result r = run(dir,
+                       "--db fast.db aero test create sharp3 --manikin box.toml --alpha 100:120:10 --beta 0 "
+                       "--speed 40 --re 1e5 --immersed sharp");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string toml = slurp(dir / "aero" / "sharp3" / "runs" / "a+110.0_b+000.0" / "case.toml");
+  EXPECT_NE(toml.find("[immersed]\nmethod = \"sharp\""), std::string::npos) << toml;
+  const Result show = run(dir, "--db fast.db aero test show sharp3 --json");
+  ASSERT_EQ(show.code, 0) << show.err;
+  EXPECT_NE(show.out.find("\"immersed_method\": \"sharp\""), std::string::npos) << show.out;
 }
 
 // Ctrl-C during `fast aero test run`: every run is complete or resumable, but the command did not

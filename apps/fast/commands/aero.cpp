@@ -234,6 +234,10 @@ void setup(CLI::App& root) {
                   "Run length in body lengths travelled by the flow (end time D/V times this)")
         ->capture_default_str();
     c->add_option("--sgs", spec->flow.sgs_model, "Subgrid model: vreman, dynamic-vreman, none")->capture_default_str();
+    c->add_option("--immersed", spec->flow.immersed_method,
+                  "Immersed-boundary method: stair_step (whole cells) or sharp (sharp interface)")
+        ->check(CLI::IsMember({"stair_step", "sharp"}))
+        ->capture_default_str();
     c->add_option("--inflow-fraction", spec->placement.inflow_fraction,
                   "Body centre at this fraction of the domain length from the inflow")
         ->capture_default_str();
