@@ -336,8 +336,8 @@ void record_step(const FlowCase& c, const FlowSolver& solver, const ImmersedSetu
                                 solver.max_speed(), lim_step.convective, lim_step.viscous, wall_s,
                                 solver.eddy_viscosity_coefficient()});
   if (imm.surface_integral) {  // collective: every rank integrates its share of the triangles
-    const auto parts = triangle_surface_loads(solver.block(), solver.grid(), solver.boundaries(), imm.bodies, st.u,
-                                              st.p, solver.settings().nu);
+    const auto parts =
+        triangle_surface_loads(solver.block(), solver.grid(), imm.bodies, st.u, st.p, solver.settings().nu);
     std::vector<double> row{st.time};
     for (std::size_t b = 0; b < imm.bodies.size(); ++b) {
       const auto& m = solver.last_loads()[b].momentum;

@@ -436,11 +436,9 @@ Idx cell_of(const Grid& g, const Eigen::Vector3d& x) {
 
 }  // namespace
 
-std::vector<SurfaceLoad> triangle_surface_loads(const Block& block, const Grid& g, const BoundarySet& bc,
+std::vector<SurfaceLoad> triangle_surface_loads(const Block& block, const Grid& g,
                                                 const std::vector<ImmersedBody>& bodies, const VelocityField& u,
                                                 const Field& p, double nu) {
-  Field pg = p;
-  fill_scalar_ghosts(block, bc, pg);
   // per body: pressure, viscous, moment (3 each)
   std::vector<double> sums(9 * bodies.size(), 0.0);
   std::vector<SurfaceLoad> out(bodies.size());
@@ -470,7 +468,7 @@ std::vector<SurfaceLoad> triangle_surface_loads(const Block& block, const Grid& 
         // this rank's shares of the probe's values (-0.0 where another rank owns a stencil)
         const Eigen::Vector3d xk = xc + k * ell * n;
         const std::array<double, 3> x{xk.x(), xk.y(), xk.z()};
-        const double pk = interpolate_share(g, block, pg, {false, false, false}, x);
+        const double pk = interpolate_share(g, block, p, {false, false, false}, x);
         Eigen::Vector3d uk;
         for (int d = 0; d < 3; ++d) {
           std::array<bool, 3> staggered{false, false, false};

@@ -114,10 +114,10 @@ class SharpForcing : public ForcingHook {
 };
 
 // The loads of the fluid on each body by surface integration over its triangles (above), from u
-// (ghosts valid) and p (ghosts filled here from a copy) of this rank's block, summed over the ranks:
-// every rank gets the whole bodies' loads. nu: the molecular viscosity (m²/s). The convective part
-// is zero; `area` is the mesh's.
-std::vector<SurfaceLoad> triangle_surface_loads(const Block& block, const Grid& grid, const BoundarySet& bc,
+// and p (both with their ghosts valid, as the solver leaves them after a step) of this rank's block, summed over the
+// ranks: every rank gets the whole bodies' loads. nu: the molecular viscosity (m²/s). The convective part is zero;
+// `area` is the mesh's.
+std::vector<SurfaceLoad> triangle_surface_loads(const Block& block, const Grid& grid,
                                                 const std::vector<ImmersedBody>& bodies, const VelocityField& u,
                                                 const Field& p, double nu);
 

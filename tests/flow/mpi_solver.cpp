@@ -202,8 +202,8 @@ TEST(MpiSolver, ImmersedBodySpanningRanksMatchesTheWholeGrid) {
       }
       EXPECT_GT(ref.last_loads()[0].momentum[0], 0.01);  // the drag is there
       if (sharp) {  // the surface integration, each rank's share of the probes reduced
-        const auto mine = triangle_surface_loads(s.block(), g, bc, bodies, s.state().u, s.state().p, st.nu);
-        const auto all = triangle_surface_loads(ref.block(), g, bc, bodies, ref.state().u, ref.state().p, st.nu);
+        const auto mine = triangle_surface_loads(s.block(), g, bodies, s.state().u, s.state().p, st.nu);
+        const auto all = triangle_surface_loads(ref.block(), g, bodies, ref.state().u, ref.state().p, st.nu);
         for (int c = 0; c < 3; ++c) {
           EXPECT_NEAR(mine[0].force()[c], all[0].force()[c], 1e-11 * (1 + std::abs(all[0].force()[c]))) << c;
           EXPECT_NEAR(mine[0].moment[c], all[0].moment[c], 1e-11 * (1 + std::abs(all[0].moment[c]))) << c;

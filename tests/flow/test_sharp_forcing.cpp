@@ -189,8 +189,6 @@ TEST(SharpForcing, AGapNarrowerThanTwoSpacingsTakesBothWalls) {
 Eigen::Vector3d shear_force(int cells, const ImmersedBody& body, const Eigen::Vector3d& gp, double* pressure_error) {
   const Grid g({uniform(cells, 0, 1), uniform(cells, 0, 1), uniform(cells, 0, 1)});
   const Block block = Block::whole(g);
-  BoundarySet bc;
-  for (auto& f : bc.faces) f.type = BoundaryType::free_slip;
   const double R = 0.3;
   const Eigen::Vector3d c(0.5, 0.5, 0.5);
   VelocityField u({cells, cells, cells}, 1);
@@ -201,7 +199,7 @@ Eigen::Vector3d shear_force(int cells, const ImmersedBody& body, const Eigen::Ve
       for (int i = 0; i < cells; ++i)
         p(i, j, k) = gp.dot(Eigen::Vector3d(g.axes[0].centre(i), g.axes[1].centre(j), g.axes[2].centre(k))) + 3.0;
   const double nu = 0.01;
-  const auto loads = triangle_surface_loads(block, g, bc, {body}, u, p, nu);
+  const auto loads = triangle_surface_loads(block, g, {body}, u, p, nu);
   const double volume = mesh::volume_moments(body.surface).volume;
   *pressure_error = (loads[0].pressure + gp * volume).norm() / (gp.norm() * volume);
   return loads[0].viscous / nu;
